@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.16)
+project(pointwise_lio LANGUAGES CXX)
+
+# Two ways to build:
+#  - as a catkin package (the default; what scripts/setup does), everything;
+#  - with -DPWLIO_CORE_ONLY=ON as a plain CMake project: only the ROS-free libraries
+#    (core, sim) and their gtests, no ROS needed.
+option(PWLIO_CORE_ONLY "Build only the ROS-free libraries and their unit tests" OFF)
+option(PWLIO_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
+option(PWLIO_BENCHMARKS "Build the benchmark executables" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+find_package(OpenMP)
+
+include(cmake/helpers.cmake)
+
+if(NOT PWLIO_CORE_ONLY)
+  include(cmake/ros_deps.cmake)
+else()
+  enable_testing()
+  find_package(GTest REQUIRED)
+endif()
+
+include(cmake/core.cmake)
+include(cmake/sim.cmake)
+if(NOT PWLIO_CORE_ONLY)
+  include(cmake/ros.cmake)
+endif()

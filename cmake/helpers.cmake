@@ -1,0 +1,39 @@
+# Per-target warnings: never touch the global flags.
+function(pwlio_target_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  if(PWLIO_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+# pwlio_add_gtest(NAME SOURCES... LIBS libs...)
+# One gtest executable; under catkin it is registered with catkin_add_gtest (so that
+# `catkin_make run_tests` writes its XML), in core-only mode with plain add_test.
+function(pwlio_add_gtest name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  if(PWLIO_CORE_ONLY)
+    add_executable(${name} ${ARG_SOURCES})
+    target_link_libraries(${name} PRIVATE GTest::gtest_main ${ARG_LIBS})
+    add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  else()
+    catkin_add_gtest(${name} ${ARG_SOURCES} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    if(TARGET ${name})
+      target_link_libraries(${name} ${ARG_LIBS})
+    endif()
+  endif()
+  if(TARGET ${name})
+    pwlio_target_warnings(${name})
+    target_compile_definitions(${name} PRIVATE
+      PWLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
+endfunction()
+
+# One gtest executable per test/unit/<part>/*_test.cpp file.
+function(pwlio_add_gtests_in dir prefix)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  file(GLOB test_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/*_test.cpp)
+  foreach(file ${test_files})
+    get_filename_component(stem ${file} NAME_WE)
+    pwlio_add_gtest(${prefix}_${stem} SOURCES ${file} LIBS ${ARG_LIBS})
+  endforeach()
+endfunction()

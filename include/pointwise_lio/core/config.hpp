@@ -1,0 +1,161 @@
+// Configuration of the estimator core. One plain struct per module, defaults and units in the
+// declaration. Each struct lists its fields once in visit(), which the ROS parameter loader, the
+// offline runner's YAML loader, `--set name=value` overrides and the start-up log all use, so a
+// new field needs no change anywhere else. validate() throws ConfigError naming the parameter.
+#pragma once
+
+#include <Eigen/Core>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "pointwise_lio/core/ikd_tree.hpp"
+
+namespace pointwise_lio::core {
+
+/// Thrown by validate(); what() names the parameter, the value and the allowed range.
+class ConfigError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// A Visitor is any callable object with overloads
+//   void operator()(const char* name, T& value, const char* unit, const char* doc)
+// for T in {bool, int, double, std::string, std::vector<double>}; sections are visited
+// with v.section("imu", imu_config).
+
+struct ImuConfig {
+  /// Unit of ImuSample::accel_imu as fed to the pipeline: "m/s^2", "g" or "auto" (detected at
+  /// initialisation from the norm at rest, or the first samples on a moving start).
+  std::string accel_unit = "auto";
+  double gyro_range_rad_s = 35.0;      ///< per-axis full scale; <= 0: no saturation check
+  double accel_range_m_s2 = 78.4532;   ///< per-axis full scale (8 g); <= 0: no check
+  /// A channel whose |reading| >= saturation_margin * range is saturated and left out.
+  double saturation_margin = 0.99;
+  bool saturation_check = true;
+  double gyro_noise_rad_s = 0.01;      ///< white noise std of one gyro sample
+  double accel_noise_m_s2 = 0.1;       ///< white noise std of one accel sample
+  double gyro_bias_walk = 1e-4;        ///< rad/s^2/sqrt(Hz)
+  double accel_bias_walk = 1e-3;       ///< m/s^3/sqrt(Hz)
+  double gravity_m_s2 = 9.81;          ///< local gravity magnitude
+
+  template <class V>
+  void visit(V& v) {
+    v("accel_unit", accel_unit, "", "unit of the accelerometer: m/s^2, g or auto");
+    v("gyro_range", gyro_range_rad_s, "rad/s", "per-axis gyro full scale (<=0: unknown)");
+    v("accel_range", accel_range_m_s2, "m/s^2", "per-axis accel full scale (<=0: unknown)");
+    v("saturation_margin", saturation_margin, "", "fraction of the range that counts as saturated");
+    v("saturation_check", saturation_check, "", "leave saturated channels out of the update");
+    v("gyro_noise", gyro_noise_rad_s, "rad/s", "gyro white noise std per sample");
+    v("accel_noise", accel_noise_m_s2, "m/s^2", "accel white noise std per sample");
+    v("gyro_bias_walk", gyro_bias_walk, "rad/s^2/sqrt(Hz)", "gyro bias random walk");
+    v("accel_bias_walk", accel_bias_walk, "m/s^3/sqrt(Hz)", "accel bias random walk");
+    v("gravity", gravity_m_s2, "m/s^2", "local gravity magnitude");
+  }
+  void validate() const;
+};
+
+struct LidarConfig {
+  /// T_imu_lidar: maps a point from the LiDAR frame into the IMU frame (p_imu = R p_lidar + t).
+  std::vector<double> extrinsic_translation = {0.0, 0.0, 0.0};   ///< m, LiDAR origin in IMU frame
+  /// Rotation R_imu_lidar as a row-major 3x3 matrix (9 values).
+  std::vector<double> extrinsic_rotation = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  double time_offset_s = 0.0;   ///< added to LiDAR point times to put them on the IMU clock
+  double min_range_m = 0.5;
+  double max_range_m = 150.0;
+  int point_stride = 1;         ///< keep every n-th point before downsampling
+  double downsample_voxel_m = 0.5;  ///< per-scan voxel downsampling (0: off); keeps point times
+  double point_noise_m = 0.02;  ///< std of the point-to-plane residual
+
+  template <class V>
+  void visit(V& v) {
+    v("extrinsic_translation", extrinsic_translation, "m", "T_imu_lidar translation [x, y, z]");
+    v("extrinsic_rotation", extrinsic_rotation, "", "T_imu_lidar rotation, row-major 3x3");
+    v("time_offset", time_offset_s, "s", "added to LiDAR times to reach the IMU clock");
+    v("min_range", min_range_m, "m", "points closer than this are dropped");
+    v("max_range", max_range_m, "m", "points farther than this are dropped");
+    v("point_stride", point_stride, "", "keep every n-th point");
+    v("downsample_voxel", downsample_voxel_m, "m", "per-scan voxel size (0: off)");
+    v("point_noise", point_noise_m, "m", "point-to-plane residual std");
+  }
+  void validate() const;
+  Eigen::Matrix3d R_imu_lidar() const;
+  Eigen::Vector3d p_imu_lidar() const;
+};
+
+struct FilterConfig {
+  double omega_process_noise = 50.0;  ///< angular acceleration std, rad/s^2/sqrt(Hz)
+  double acc_process_noise = 50.0;    ///< jerk std, m/s^3/sqrt(Hz)
+  int knn = 5;                        ///< neighbours for the plane fit
+  double max_neighbor_distance_m = 1.5;
+  double plane_threshold_m = 0.1;     ///< max point-to-fitted-plane distance of the neighbours
+  double max_residual_m = 1.0;        ///< points with a larger residual are rejected
+  bool estimate_extrinsic = false;
+
+  template <class V>
+  void visit(V& v) {
+    v("omega_process_noise", omega_process_noise, "rad/s^2/sqrt(Hz)", "angular rate random walk");
+    v("acc_process_noise", acc_process_noise, "m/s^3/sqrt(Hz)", "acceleration random walk");
+    v("knn", knn, "", "neighbours for the plane fit");
+    v("max_neighbor_distance", max_neighbor_distance_m, "m", "farthest neighbour used");
+    v("plane_threshold", plane_threshold_m, "m", "planarity: max neighbour distance to plane");
+    v("max_residual", max_residual_m, "m", "larger point-to-plane residuals are rejected");
+    v("estimate_extrinsic", estimate_extrinsic, "", "estimate T_imu_lidar online");
+  }
+  void validate() const;
+};
+
+struct MapConfig {
+  IkdTreeConfig tree;
+  double window_size_m = 200.0;  ///< edge of the cubic local-map window centred on the sensor
+  double window_move_threshold_m = 20.0;  ///< window moves when the sensor is this near a face
+
+  template <class V>
+  void visit(V& v) {
+    v("voxel_size", tree.voxel_size_m, "m", "map voxel thinning on insert");
+    v("window_size", window_size_m, "m", "edge of the local-map cube");
+    v("window_move_threshold", window_move_threshold_m, "m", "distance to a face that moves it");
+  }
+  void validate() const;
+};
+
+struct InitConfig {
+  double static_duration_s = 0.5;      ///< IMU data collected for static initialisation
+  double max_static_gyro_std = 0.05;   ///< rad/s; above it the start counts as moving
+  double max_static_accel_std = 0.5;   ///< m/s^2
+  bool allow_moving_start = true;      ///< initialise from a moving start instead of failing
+
+  template <class V>
+  void visit(V& v) {
+    v("static_duration", static_duration_s, "s", "IMU data used for static initialisation");
+    v("max_static_gyro_std", max_static_gyro_std, "rad/s", "gyro std limit of a static start");
+    v("max_static_accel_std", max_static_accel_std, "m/s^2", "accel std limit of a static start");
+    v("allow_moving_start", allow_moving_start, "", "initialise while moving");
+  }
+  void validate() const;
+};
+
+struct PipelineConfig {
+  ImuConfig imu;
+  LidarConfig lidar;
+  FilterConfig filter;
+  MapConfig map;
+  InitConfig init;
+  /// Emit odometry after every IMU sample (always) and additionally every n fused points
+  /// (0 = IMU rate only).
+  int odometry_every_n_points = 0;
+
+  template <class V>
+  void visit(V& v) {
+    v.section("imu", imu);
+    v.section("lidar", lidar);
+    v.section("filter", filter);
+    v.section("map", map);
+    v.section("init", init);
+    v("odometry_every_n_points", odometry_every_n_points, "",
+      "also publish odometry every n fused points (0: IMU rate)");
+  }
+  void validate() const;
+};
+
+}  // namespace pointwise_lio::core

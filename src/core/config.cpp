@@ -1,0 +1,114 @@
+#include "pointwise_lio/core/config.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <sstream>
+
+namespace pointwise_lio::core {
+namespace {
+
+// One check mechanism for every parameter: name, value, the allowed range in words.
+template <class T>
+void require(bool ok, const char* name, const T& value, const char* expected) {
+  if (ok) return;
+  std::ostringstream msg;
+  msg << "parameter '" << name << "' = " << value << " is invalid: expected " << expected;
+  throw ConfigError(msg.str());
+}
+
+void requirePositive(const char* name, double value) {
+  require(std::isfinite(value) && value > 0.0, name, value, "a finite value > 0");
+}
+
+void requireNonNegative(const char* name, double value) {
+  require(std::isfinite(value) && value >= 0.0, name, value, "a finite value >= 0");
+}
+
+}  // namespace
+
+void ImuConfig::validate() const {
+  require(accel_unit == "auto" || accel_unit == "m/s^2" || accel_unit == "g", "imu/accel_unit",
+          accel_unit, "one of: auto, m/s^2, g");
+  require(std::isfinite(gyro_range_rad_s), "imu/gyro_range", gyro_range_rad_s, "a finite value");
+  require(std::isfinite(accel_range_m_s2), "imu/accel_range", accel_range_m_s2, "a finite value");
+  require(saturation_margin > 0.5 && saturation_margin <= 1.0, "imu/saturation_margin",
+          saturation_margin, "a fraction in (0.5, 1]");
+  requirePositive("imu/gyro_noise", gyro_noise_rad_s);
+  requirePositive("imu/accel_noise", accel_noise_m_s2);
+  requireNonNegative("imu/gyro_bias_walk", gyro_bias_walk);
+  requireNonNegative("imu/accel_bias_walk", accel_bias_walk);
+  require(gravity_m_s2 > 9.7 && gravity_m_s2 < 9.9, "imu/gravity", gravity_m_s2,
+          "a value in (9.7, 9.9) m/s^2");
+}
+
+void LidarConfig::validate() const {
+  require(extrinsic_translation.size() == 3, "lidar/extrinsic_translation",
+          extrinsic_translation.size(), "3 values [x, y, z] in m");
+  require(extrinsic_rotation.size() == 9, "lidar/extrinsic_rotation", extrinsic_rotation.size(),
+          "9 values (row-major 3x3 rotation matrix)");
+  for (double value : extrinsic_translation) {
+    require(std::isfinite(value), "lidar/extrinsic_translation", value, "finite values");
+  }
+  const Eigen::Matrix3d R = R_imu_lidar();
+  const double orthogonality_error = (R * R.transpose() - Eigen::Matrix3d::Identity()).norm();
+  require(R.allFinite() && orthogonality_error < 1e-3 && R.determinant() > 0.0,
+          "lidar/extrinsic_rotation", orthogonality_error,
+          "a proper rotation matrix (R R^T = I within 1e-3, det = +1)");
+  require(std::isfinite(time_offset_s) && std::abs(time_offset_s) < 1.0, "lidar/time_offset",
+          time_offset_s, "|offset| < 1 s");
+  requireNonNegative("lidar/min_range", min_range_m);
+  require(max_range_m > min_range_m, "lidar/max_range", max_range_m, "a value > lidar/min_range");
+  require(point_stride >= 1, "lidar/point_stride", point_stride, "an integer >= 1");
+  requireNonNegative("lidar/downsample_voxel", downsample_voxel_m);
+  requirePositive("lidar/point_noise", point_noise_m);
+}
+
+Eigen::Matrix3d LidarConfig::R_imu_lidar() const {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  if (extrinsic_rotation.size() == 9) {
+    R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(extrinsic_rotation.data());
+  }
+  return R;
+}
+
+Eigen::Vector3d LidarConfig::p_imu_lidar() const {
+  if (extrinsic_translation.size() != 3) return Eigen::Vector3d::Zero();
+  return Eigen::Vector3d(extrinsic_translation[0], extrinsic_translation[1],
+                         extrinsic_translation[2]);
+}
+
+void FilterConfig::validate() const {
+  requirePositive("filter/omega_process_noise", omega_process_noise);
+  requirePositive("filter/acc_process_noise", acc_process_noise);
+  require(knn >= 3 && knn <= 20, "filter/knn", knn, "an integer in [3, 20]");
+  requirePositive("filter/max_neighbor_distance", max_neighbor_distance_m);
+  requirePositive("filter/plane_threshold", plane_threshold_m);
+  requirePositive("filter/max_residual", max_residual_m);
+}
+
+void MapConfig::validate() const {
+  tree.validate();
+  requirePositive("map/window_size", window_size_m);
+  require(window_move_threshold_m > 0.0 && window_move_threshold_m < 0.5 * window_size_m,
+          "map/window_move_threshold", window_move_threshold_m,
+          "a value in (0, map/window_size / 2)");
+}
+
+void InitConfig::validate() const {
+  require(static_duration_s >= 0.05 && static_duration_s <= 10.0, "init/static_duration",
+          static_duration_s, "a value in [0.05, 10] s");
+  requirePositive("init/max_static_gyro_std", max_static_gyro_std);
+  requirePositive("init/max_static_accel_std", max_static_accel_std);
+}
+
+void PipelineConfig::validate() const {
+  imu.validate();
+  lidar.validate();
+  filter.validate();
+  map.validate();
+  init.validate();
+  require(odometry_every_n_points >= 0, "odometry_every_n_points", odometry_every_n_points,
+          "an integer >= 0");
+}
+
+}  // namespace pointwise_lio::core
