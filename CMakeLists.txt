@@ -30,8 +30,10 @@ else()
   find_package(GTest REQUIRED)
 endif()
 
-include(cmake/core.cmake)
-include(cmake/sim.cmake)
+include(cmake/core.cmake)         # pointwise_lio_core + its unit tests and benchmarks
+include(cmake/sim.cmake)          # pointwise_lio_sim (+ the simulate CLI under catkin)
+include(cmake/regression.cmake OPTIONAL)  # ROS-free regression tests on simulated runs
 if(NOT PWLIO_CORE_ONLY)
-  include(cmake/ros.cmake)
+  include(cmake/ros.cmake)        # pointwise_lio_ros adapters + the offline runner
+  include(cmake/node.cmake OPTIONAL)  # LioNode: nodelet, node, launch checks, rostests
 endif()
