@@ -1,0 +1,74 @@
+// Offline runner: reads a bag through the rosbag C++ API (no master), feeds the same adapters and
+// core::Pipeline the node uses, as fast as the CPU allows, and writes DIR/trajectory.tum,
+// DIR/map.pcd and DIR/stats.json. Executable `run_bag` (src/nodes/offline_runner.cpp).
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace pointwise_lio::ros1 {
+
+struct RunnerOptions {
+  std::string bag_path;
+  std::vector<std::string> config_files;  ///< merged in order, later wins
+  std::vector<std::string> overrides;     ///< "name=value", applied after the files
+  std::string output_dir;
+  bool quiet = false;                     ///< no parameter listing / progress
+};
+
+/// Parses `run_bag --bag FILE --config A.yaml [--config B.yaml ...] --output DIR [--set k=v ...]
+/// [--quiet]`. Throws std::invalid_argument with a usage message on bad arguments.
+RunnerOptions parseRunnerArgs(int argc, const char* const* argv);
+std::string runnerUsage();
+
+struct RunnerStats {
+  std::size_t scans = 0;
+  std::size_t scans_refused = 0;       ///< adapter errors
+  std::size_t points = 0;              ///< points handed to the pipeline
+  std::size_t points_fused = 0;
+  std::size_t imu_samples = 0;
+  std::size_t imu_refused = 0;
+  std::size_t odometry = 0;            ///< poses written
+  std::size_t saturated_gyro_channels = 0;
+  std::size_t saturated_accel_channels = 0;
+  double cpu_seconds = 0.0;            ///< process CPU time of the whole run
+  double wall_seconds = 0.0;
+  double duration_s = 0.0;             ///< data duration (first to last message)
+  double real_time_factor = 0.0;       ///< duration_s / wall_seconds
+  double scan_cpu_ms_p50 = 0.0;
+  double scan_cpu_ms_p95 = 0.0;
+  double scan_cpu_ms_max = 0.0;
+  double peak_rss_mb = 0.0;
+  std::size_t map_points = 0;
+  std::string init_status;             ///< core InitStatus message
+  std::string cloud_decision;          ///< how point times were read
+  std::string clock_message;           ///< clock mismatch diagnosis ("" when none)
+  std::vector<std::string> warnings;   ///< distinct adapter warnings / errors (first of each)
+};
+
+/// Writes stats as JSON text.
+std::string statsToJson(const RunnerStats& stats);
+/// One paragraph for the terminal.
+std::string statsSummary(const RunnerStats& stats, const std::string& output_dir);
+
+class OfflineRunner {
+ public:
+  /// Loads and validates the configuration (throws ParamError / core::ConfigError).
+  explicit OfflineRunner(RunnerOptions options);
+  ~OfflineRunner();
+  /// The resolved parameters, one per line.
+  std::string parameterListing() const;
+  /// Runs the bag and writes the outputs; throws std::runtime_error (missing topic with the
+  /// topics present, unreadable bag, write failure).
+  RunnerStats run();
+
+ private:
+  struct Impl;
+  Impl* impl_;
+};
+
+/// main() of run_bag: returns the process exit code; prints errors to stderr.
+int runBagMain(int argc, const char* const* argv);
+
+}  // namespace pointwise_lio::ros1
