@@ -1,0 +1,410 @@
+// Incremental k-d tree, written for this project from the ikd-Tree paper (Cai, Xu, Zhang 2021).
+//
+// Nodes live in one arena (indices, free list). Every node keeps the counts and the bounding box
+// of the live points of its sub-tree, so that searches and box deletes prune on boxes alone; the
+// split axis only steers where an insert goes, correctness never depends on it. Deletion is lazy:
+// a point is flagged, a whole sub-tree inside a delete box gets one tag that is pushed down to
+// the children only when an insert walks through it. A sub-tree whose balance or deleted fraction
+// crosses the alpha thresholds is rebuilt from its live points, which removes deleted nodes.
+#include "pointwise_lio/core/ikd_tree.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <sstream>
+
+#include "pointwise_lio/core/config.hpp"
+
+namespace pointwise_lio::core {
+namespace {
+
+constexpr std::int32_t kNone = -1;
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+enum class Overlap { kNone, kSome, kAll };
+
+/// Squared distance from q to the box [lo, hi] (0 inside).
+float squaredDistanceToBox(const Eigen::Vector3f& q, const Eigen::Vector3f& lo,
+                           const Eigen::Vector3f& hi) {
+  return (lo - q).cwiseMax(q - hi).cwiseMax(0.0f).squaredNorm();
+}
+
+bool isFinite(const Eigen::Vector3f& p) { return p.allFinite(); }
+
+void requireRange(bool ok, const char* name, double value, const char* expected) {
+  if (ok) return;
+  std::ostringstream msg;
+  msg << "parameter '" << name << "' = " << value << " is invalid: expected " << expected;
+  throw ConfigError(msg.str());
+}
+
+}  // namespace
+
+void IkdTreeConfig::validate() const {
+  requireRange(std::isfinite(voxel_size_m) && voxel_size_m >= 0.0, "map/voxel_size", voxel_size_m,
+               "a finite value >= 0 m (0 disables thinning)");
+  requireRange(balance_alpha > 0.5 && balance_alpha < 1.0, "map/balance_alpha", balance_alpha,
+               "a fraction in (0.5, 1)");
+  requireRange(delete_alpha > 0.0 && delete_alpha < 1.0, "map/delete_alpha", delete_alpha,
+               "a fraction in (0, 1)");
+  requireRange(min_rebuild_size >= 4, "map/min_rebuild_size", static_cast<double>(min_rebuild_size),
+               "an integer >= 4");
+}
+
+struct IkdTree::Impl {
+  struct Node {
+    Eigen::Vector3f point;
+    Eigen::Vector3f box_min;  ///< bounds of the live points of the sub-tree (empty: +inf/-inf)
+    Eigen::Vector3f box_max;
+    std::int32_t left = kNone;
+    std::int32_t right = kNone;
+    std::uint32_t size = 1;     ///< nodes in the sub-tree, deleted ones included
+    std::uint32_t deleted = 0;  ///< deleted nodes in the sub-tree
+    std::uint8_t axis = 0;      ///< split axis, steers inserts only
+    bool point_deleted = false;
+    bool subtree_deleted = false;  ///< lazy tag: all deleted, children not yet told
+  };
+
+  IkdTreeConfig config;
+  std::vector<Node> nodes;
+  std::vector<std::int32_t> free_list;
+  std::int32_t root = kNone;
+  std::size_t rebuilds = 0;
+  std::vector<Eigen::Vector3f> scratch;  // live points of a sub-tree being rebuilt
+  std::vector<std::int32_t> path;        // insert path, root first
+
+  explicit Impl(const IkdTreeConfig& c) : config(c) {}
+
+  std::uint32_t live(std::int32_t i) const {
+    return i == kNone ? 0 : nodes[i].size - nodes[i].deleted;
+  }
+  std::uint32_t sizeOf(std::int32_t i) const { return i == kNone ? 0 : nodes[i].size; }
+
+  std::int32_t allocate(const Eigen::Vector3f& p) {
+    Node n;
+    n.point = n.box_min = n.box_max = p;
+    if (!free_list.empty()) {
+      const std::int32_t i = free_list.back();
+      free_list.pop_back();
+      nodes[i] = n;
+      return i;
+    }
+    nodes.push_back(n);
+    return static_cast<std::int32_t>(nodes.size() - 1);
+  }
+
+  void release(std::int32_t i) {
+    if (i == kNone) return;
+    release(nodes[i].left);
+    release(nodes[i].right);
+    free_list.push_back(i);
+  }
+
+  // Recompute the counts and the live bounding box of node i from its point and its children.
+  void pullUp(std::int32_t i) {
+    Node& n = nodes[i];
+    n.size = 1 + sizeOf(n.left) + sizeOf(n.right);
+    n.deleted = (n.point_deleted ? 1 : 0);
+    n.box_min.setConstant(kInf);
+    n.box_max.setConstant(-kInf);
+    if (!n.point_deleted) n.box_min = n.box_max = n.point;
+    for (std::int32_t c : {n.left, n.right}) {
+      if (c == kNone) continue;
+      const Node& child = nodes[c];
+      n.deleted += child.deleted;
+      if (child.size == child.deleted) continue;
+      n.box_min = n.box_min.cwiseMin(child.box_min);
+      n.box_max = n.box_max.cwiseMax(child.box_max);
+    }
+  }
+
+  void tagDeleted(std::int32_t i) {
+    Node& n = nodes[i];
+    n.point_deleted = n.subtree_deleted = true;
+    n.deleted = n.size;
+    n.box_min.setConstant(kInf);
+    n.box_max.setConstant(-kInf);
+  }
+
+  void pushDown(std::int32_t i) {
+    Node& n = nodes[i];
+    if (!n.subtree_deleted) return;
+    n.subtree_deleted = false;
+    if (n.left != kNone) tagDeleted(n.left);
+    if (n.right != kNone) tagDeleted(n.right);
+  }
+
+  // Balanced build of pts[lo, hi): median on the widest axis of the range.
+  std::int32_t buildRange(std::vector<Eigen::Vector3f>& pts, std::size_t lo, std::size_t hi) {
+    if (lo >= hi) return kNone;
+    Eigen::Vector3f mn = pts[lo], mx = pts[lo];
+    for (std::size_t j = lo + 1; j < hi; ++j) {
+      mn = mn.cwiseMin(pts[j]);
+      mx = mx.cwiseMax(pts[j]);
+    }
+    int axis = 0;
+    (mx - mn).maxCoeff(&axis);
+    const std::size_t mid = lo + (hi - lo) / 2;
+    std::nth_element(pts.begin() + lo, pts.begin() + mid, pts.begin() + hi,
+                     [axis](const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+                       return a[axis] < b[axis];
+                     });
+    const std::int32_t i = allocate(pts[mid]);
+    nodes[i].axis = static_cast<std::uint8_t>(axis);
+    const std::int32_t left = buildRange(pts, lo, mid);
+    const std::int32_t right = buildRange(pts, mid + 1, hi);
+    nodes[i].left = left;
+    nodes[i].right = right;
+    pullUp(i);
+    return i;
+  }
+
+  void collectLive(std::int32_t i, std::vector<Eigen::Vector3f>& out) const {
+    if (live(i) == 0) return;  // also stops at lazily tagged sub-trees
+    const Node& n = nodes[i];
+    if (!n.point_deleted) out.push_back(n.point);
+    collectLive(n.left, out);
+    collectLive(n.right, out);
+  }
+
+  bool needsRebuild(std::int32_t i) const {
+    const Node& n = nodes[i];
+    if (n.size < config.min_rebuild_size) return false;
+    const double larger_child = std::max(sizeOf(n.left), sizeOf(n.right));
+    return n.deleted > config.delete_alpha * n.size ||
+           larger_child > config.balance_alpha * (n.size - 1);
+  }
+
+  // Replaces sub-tree i by a balanced tree of its live points; returns the new root (or kNone).
+  std::int32_t rebuild(std::int32_t i) {
+    scratch.clear();
+    collectLive(i, scratch);
+    release(i);
+    ++rebuilds;
+    return buildRange(scratch, 0, scratch.size());
+  }
+
+  void replaceChild(std::int32_t parent, std::int32_t old_child, std::int32_t new_child) {
+    if (parent == kNone) {
+      root = new_child;
+    } else if (nodes[parent].left == old_child) {
+      nodes[parent].left = new_child;
+    } else {
+      nodes[parent].right = new_child;
+    }
+  }
+
+  // Adds p as a leaf, then rebuilds the top-most sub-tree on its path that crossed a threshold.
+  void insertPoint(const Eigen::Vector3f& p) {
+    if (root == kNone) {
+      root = allocate(p);
+      return;
+    }
+    path.clear();
+    std::int32_t i = root;
+    while (i != kNone) {
+      pushDown(i);
+      path.push_back(i);
+      const Node& n = nodes[i];
+      i = p[n.axis] < n.point[n.axis] ? n.left : n.right;
+    }
+    const std::int32_t parent = path.back();
+    const std::int32_t leaf = allocate(p);
+    nodes[leaf].axis = static_cast<std::uint8_t>((nodes[parent].axis + 1) % 3);
+    Node& pn = nodes[parent];
+    (p[pn.axis] < pn.point[pn.axis] ? pn.left : pn.right) = leaf;
+    for (auto it = path.rbegin(); it != path.rend(); ++it) pullUp(*it);
+    for (std::size_t k = 0; k < path.size(); ++k) {
+      if (!needsRebuild(path[k])) continue;
+      replaceChild(k == 0 ? kNone : path[k - 1], path[k], rebuild(path[k]));
+      for (std::size_t j = k; j-- > 0;) pullUp(path[j]);
+      break;
+    }
+  }
+
+  // Lazily deletes the live points for which `inside` holds; `classify` tells from a sub-tree's
+  // live box whether none, some or all of it can be inside. Returns the (possibly rebuilt) root.
+  template <class Classify, class Inside>
+  std::int32_t erase(std::int32_t i, const Classify& classify, const Inside& inside,
+                     std::size_t& count) {
+    if (live(i) == 0) return i;
+    const Overlap overlap = classify(nodes[i].box_min, nodes[i].box_max);
+    if (overlap == Overlap::kNone) return i;
+    if (overlap == Overlap::kAll) {
+      count += live(i);
+      tagDeleted(i);
+    } else {
+      if (!nodes[i].point_deleted && inside(nodes[i].point)) {
+        nodes[i].point_deleted = true;
+        ++count;
+      }
+      const std::int32_t left = erase(nodes[i].left, classify, inside, count);
+      nodes[i].left = left;
+      const std::int32_t right = erase(nodes[i].right, classify, inside, count);
+      nodes[i].right = right;
+      pullUp(i);
+    }
+    return needsRebuild(i) ? rebuild(i) : i;
+  }
+
+  template <class Visit>
+  void visitBox(std::int32_t i, const Box3& box, const Visit& visit) const {
+    if (live(i) == 0) return;
+    const Node& n = nodes[i];
+    if ((n.box_max.array() < box.min.array()).any() || (n.box_min.array() > box.max.array()).any())
+      return;
+    if (!n.point_deleted && box.contains(n.point)) visit(n.point);
+    visitBox(n.left, box, visit);
+    visitBox(n.right, box, visit);
+  }
+
+  // Voxel thinning: the voxel keeps the point nearest its centre. Returns true if p was added.
+  bool insertThinned(const Eigen::Vector3f& p) {
+    const float v = static_cast<float>(config.voxel_size_m);
+    if (v <= 0.0f) {
+      insertPoint(p);
+      return true;
+    }
+    const Eigen::Vector3f key = (p / v).array().floor();
+    const Eigen::Vector3f centre = (key.array() + 0.5f) * v;
+    // Padded so that rounding at the faces never hides a point; same_voxel decides exactly.
+    Box3 voxel;
+    voxel.min = centre - Eigen::Vector3f::Constant(0.51f * v);
+    voxel.max = centre + Eigen::Vector3f::Constant(0.51f * v);
+    const auto same_voxel = [&](const Eigen::Vector3f& q) {
+      return Eigen::Vector3f((q / v).array().floor()) == key;
+    };
+    const float new_d2 = (p - centre).squaredNorm();
+    bool occupied = false;
+    bool keep_old = false;
+    visitBox(root, voxel, [&](const Eigen::Vector3f& q) {
+      if (!same_voxel(q)) return;
+      occupied = true;
+      keep_old = keep_old || (q - centre).squaredNorm() <= new_d2;
+    });
+    if (keep_old) return false;
+    if (occupied) {
+      const auto classify = [&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
+        const bool apart = (hi.array() < voxel.min.array()).any() ||
+                           (lo.array() > voxel.max.array()).any();
+        return apart ? Overlap::kNone : Overlap::kSome;
+      };
+      std::size_t removed = 0;
+      root = erase(root, classify, same_voxel, removed);
+    }
+    insertPoint(p);
+    return true;
+  }
+
+  void knn(std::int32_t i, const Eigen::Vector3f& q, std::size_t k, float max_d2,
+           std::vector<Neighbor>& out) const {
+    const auto bound = [&] { return out.size() < k ? max_d2 : out.back().squared_distance; };
+    const Node& n = nodes[i];
+    if (!n.point_deleted) {
+      const float d2 = (n.point - q).squaredNorm();
+      if (d2 <= max_d2 && (out.size() < k || d2 < out.back().squared_distance)) {
+        if (out.size() == k) out.pop_back();
+        auto at = std::upper_bound(out.begin(), out.end(), d2, [](float d, const Neighbor& nb) {
+          return d < nb.squared_distance;
+        });
+        out.insert(at, Neighbor{n.point, d2});
+      }
+    }
+    std::int32_t near = n.left, far = n.right;
+    float near_d2 = live(near) ? squaredDistanceToBox(q, nodes[near].box_min, nodes[near].box_max)
+                               : kInf;
+    float far_d2 =
+        live(far) ? squaredDistanceToBox(q, nodes[far].box_min, nodes[far].box_max) : kInf;
+    if (far_d2 < near_d2) {
+      std::swap(near, far);
+      std::swap(near_d2, far_d2);
+    }
+    if (near_d2 <= bound() && near_d2 < kInf) knn(near, q, k, max_d2, out);
+    if (far_d2 <= bound() && far_d2 < kInf) knn(far, q, k, max_d2, out);
+  }
+};
+
+IkdTree::IkdTree(IkdTreeConfig config) : impl_(std::make_unique<Impl>(config)) {
+  config.validate();
+}
+IkdTree::~IkdTree() = default;
+IkdTree::IkdTree(IkdTree&&) noexcept = default;
+IkdTree& IkdTree::operator=(IkdTree&&) noexcept = default;
+
+void IkdTree::build(const std::vector<Eigen::Vector3f>& points) {
+  clear();
+  std::vector<Eigen::Vector3f> pts;
+  pts.reserve(points.size());
+  for (const auto& p : points)
+    if (isFinite(p)) pts.push_back(p);
+  impl_->nodes.reserve(pts.size());
+  impl_->root = impl_->buildRange(pts, 0, pts.size());
+}
+
+std::size_t IkdTree::insert(const std::vector<Eigen::Vector3f>& points) {
+  std::size_t added = 0;
+  for (const auto& p : points)
+    if (isFinite(p) && impl_->insertThinned(p)) ++added;
+  return added;
+}
+
+std::size_t IkdTree::deleteBox(const Box3& box) {
+  const auto classify = [&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
+    if ((hi.array() < box.min.array()).any() || (lo.array() > box.max.array()).any())
+      return Overlap::kNone;
+    if ((lo.array() >= box.min.array()).all() && (hi.array() <= box.max.array()).all())
+      return Overlap::kAll;
+    return Overlap::kSome;
+  };
+  const auto inside = [&](const Eigen::Vector3f& p) { return box.contains(p); };
+  std::size_t count = 0;
+  impl_->root = impl_->erase(impl_->root, classify, inside, count);
+  return count;
+}
+
+std::size_t IkdTree::deleteOutside(const Box3& box) {
+  const auto classify = [&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
+    if ((lo.array() >= box.min.array()).all() && (hi.array() <= box.max.array()).all())
+      return Overlap::kNone;
+    if ((hi.array() < box.min.array()).any() || (lo.array() > box.max.array()).any())
+      return Overlap::kAll;
+    return Overlap::kSome;
+  };
+  const auto outside = [&](const Eigen::Vector3f& p) { return !box.contains(p); };
+  std::size_t count = 0;
+  impl_->root = impl_->erase(impl_->root, classify, outside, count);
+  return count;
+}
+
+void IkdTree::knn(const Eigen::Vector3f& query, int k, float max_distance_m,
+                  std::vector<Neighbor>& out) const {
+  out.clear();
+  if (k <= 0 || impl_->live(impl_->root) == 0 || !(max_distance_m >= 0.0f)) return;
+  const float max_d2 = max_distance_m * max_distance_m;
+  const auto& r = impl_->nodes[impl_->root];
+  if (squaredDistanceToBox(query, r.box_min, r.box_max) > max_d2) return;
+  out.reserve(static_cast<std::size_t>(k) + 1);
+  impl_->knn(impl_->root, query, static_cast<std::size_t>(k), max_d2, out);
+}
+
+std::size_t IkdTree::size() const { return impl_->live(impl_->root); }
+std::size_t IkdTree::nodeCount() const { return impl_->sizeOf(impl_->root); }
+std::size_t IkdTree::rebuildCount() const { return impl_->rebuilds; }
+
+std::vector<Eigen::Vector3f> IkdTree::points() const {
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(size());
+  impl_->collectLive(impl_->root, out);
+  return out;
+}
+
+void IkdTree::clear() {
+  impl_->nodes.clear();
+  impl_->free_list.clear();
+  impl_->root = kNone;
+}
+
+const IkdTreeConfig& IkdTree::config() const { return impl_->config; }
+
+}  // namespace pointwise_lio::core
