@@ -1,0 +1,80 @@
+// The point-wise error-state EKF (Point-LIO formulation): the state holds the angular rate and
+// the specific force, which follow random walks; IMU samples and LiDAR points are measurements,
+// each fused at its own time. All updates are scalar and sparse: an IMU channel touches two
+// error-state entries, a LiDAR point six (rotation, position), so no matrix is ever inverted.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "pointwise_lio/core/state.hpp"
+
+namespace pointwise_lio::core {
+
+/// Continuous-time noise densities of the process model (std per sqrt(Hz)).
+struct ProcessNoise {
+  double omega = 50.0;    ///< angular acceleration, rad/s^2/sqrt(Hz)
+  double acc = 50.0;      ///< jerk, m/s^3/sqrt(Hz)
+  double bg_walk = 1e-4;  ///< rad/s^2/sqrt(Hz)
+  double ba_walk = 1e-3;  ///< m/s^3/sqrt(Hz)
+};
+
+/// The non-identity blocks of the discrete error-state transition F = dx+/dx.
+struct TransitionBlocks {
+  Eigen::Matrix3d rot_rot;    ///< Exp(-omega dt)
+  Eigen::Matrix3d rot_omega;  ///< Jr(omega dt) dt
+  Eigen::Matrix3d vel_rot;    ///< -R [acc]x dt
+  Eigen::Matrix3d vel_acc;    ///< R dt
+  double dt = 0.0;            ///< vel_vel = I, pos_vel = I dt, vel_grav = I dt
+};
+
+/// Mean of the process model over dt: R <- R Exp(omega dt), p <- p + v dt + a_w dt^2 / 2,
+/// v <- v + a_w dt with a_w = R acc + g; biases, gravity, omega and acc stay.
+State predictState(const State& x, double dt);
+TransitionBlocks transitionBlocks(const State& x, double dt);
+/// Dense F built from the blocks (tests and documentation; the filter never forms it).
+StateCovariance denseTransition(const TransitionBlocks& F);
+/// P <- F P F^T + Q, using only the non-identity blocks of F.
+void propagateCovariance(const TransitionBlocks& F, const ProcessNoise& noise,
+                         StateCovariance& P);
+
+/// IMU measurement model: z_gyro = omega + bg + n_g, z_acc = acc + ba + n_a.
+struct ImuMeasurementModel {
+  double gyro_noise = 0.01;     ///< rad/s per sample
+  double accel_noise = 0.1;     ///< m/s^2 per sample
+  double gyro_limit = 0.0;      ///< |reading| >= this is saturated (<= 0: none)
+  double accel_limit = 0.0;     ///< m/s^2 (<= 0: none)
+};
+
+struct ImuUpdateResult {
+  int gyro_used = 0;
+  int accel_used = 0;
+  int gyro_saturated = 0;
+  int accel_saturated = 0;
+};
+
+class PointwiseEkf {
+ public:
+  void reset(const State& x, const StateCovariance& P);
+  const State& state() const { return x_; }
+  const StateCovariance& covariance() const { return P_; }
+
+  /// Propagates state and covariance over dt >= 0 (s).
+  void propagate(double dt, const ProcessNoise& noise);
+  /// Fuses the unsaturated channels of one IMU sample (accel already in m/s^2).
+  ImuUpdateResult updateImu(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel,
+                            const ImuMeasurementModel& model);
+  /// Scalar update of a residual r(x) whose Jacobian h = dr/d[dtheta, dp] (1x6) touches only
+  /// the pose; the measurement is r = 0 with variance `variance`. Cost O(24 x 6) + rank-1.
+  void updatePoseScalar(const Eigen::Matrix<double, 6, 1>& h, double residual, double variance);
+  /// Innovation variance h P_pose h^T + variance of such a residual.
+  double poseInnovationVariance(const Eigen::Matrix<double, 6, 1>& h, double variance) const;
+
+ private:
+  /// Scalar update of z = x[i] + x[j] (j < 0: only x[i]) with the given residual.
+  void updateTwoEntry(int i, int j, double residual, double variance);
+
+  State x_;
+  StateCovariance P_ = StateCovariance::Identity();
+};
+
+}  // namespace pointwise_lio::core

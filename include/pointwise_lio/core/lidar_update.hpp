@@ -1,0 +1,59 @@
+// LiDAR point update: point to world, k nearest map points, plane fit with a planarity check,
+// point-to-plane residual and its Jacobian with respect to [dtheta, dp].
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "pointwise_lio/core/filter.hpp"
+#include "pointwise_lio/core/ikd_tree.hpp"
+
+namespace pointwise_lio::core {
+
+/// Plane n . x + d = 0 with |n| = 1.
+struct Plane {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  double d = 0.0;
+};
+
+/// Least-squares plane of the neighbours (centroid + smallest principal axis). Fails (returns
+/// false) with fewer than `min_points`, when any neighbour is farther than `threshold_m` from
+/// the plane, or when the neighbours are (nearly) collinear.
+bool fitPlane(const std::vector<Neighbor>& neighbors, std::size_t min_points, double threshold_m,
+              Plane& plane);
+
+/// T_imu_lidar as a rotation and a translation.
+struct Extrinsic {
+  Eigen::Matrix3d R_imu_lidar = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p_imu_lidar = Eigen::Vector3d::Zero();
+};
+
+struct PointResidual {
+  double residual = 0.0;             ///< n . p_world + d (m)
+  Eigen::Matrix<double, 6, 1> h;     ///< d residual / d [dtheta, dp]
+};
+
+/// p_world = R_world_imu (R_imu_lidar p_lidar + p_imu_lidar) + p_world_imu.
+Eigen::Vector3d pointToWorld(const State& x, const Extrinsic& extrinsic,
+                             const Eigen::Vector3d& p_lidar);
+/// Residual and Jacobian: h = [ (p_imu x R^T n)^T, n^T ].
+PointResidual pointToPlane(const State& x, const Extrinsic& extrinsic,
+                           const Eigen::Vector3d& p_lidar, const Plane& plane);
+
+struct PointUpdateConfig {
+  int knn = 5;
+  double max_neighbor_distance_m = 1.5;
+  double plane_threshold_m = 0.1;
+  double max_residual_m = 1.0;
+  double point_noise_m = 0.02;
+};
+
+enum class PointOutcome { kFused, kRejected, kNoPlane };
+
+/// Matches one point against the map and, when a valid plane is found and the residual is
+/// small enough, fuses it. `p_world` returns the point in the world with the (updated) pose.
+PointOutcome fusePoint(PointwiseEkf& filter, const IkdTree& map, const Extrinsic& extrinsic,
+                       const PointUpdateConfig& config, const Eigen::Vector3d& p_lidar,
+                       std::vector<Neighbor>& scratch, Eigen::Vector3d& p_world);
+
+}  // namespace pointwise_lio::core

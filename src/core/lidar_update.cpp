@@ -1,0 +1,69 @@
+#include "pointwise_lio/core/lidar_update.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+#include "pointwise_lio/core/so3.hpp"
+
+namespace pointwise_lio::core {
+
+bool fitPlane(const std::vector<Neighbor>& neighbors, std::size_t min_points, double threshold_m,
+              Plane& plane) {
+  const std::size_t n = neighbors.size();
+  if (n < min_points || n < 3) return false;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const Neighbor& nb : neighbors) centroid += nb.point.cast<double>();
+  centroid /= static_cast<double>(n);
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const Neighbor& nb : neighbors) {
+    const Eigen::Vector3d q = nb.point.cast<double>() - centroid;
+    scatter.noalias() += q * q.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(scatter);
+  const Eigen::Vector3d lambda = eig.eigenvalues();  // ascending
+  // Collinear neighbours span no plane: the middle axis must carry real spread.
+  if (!(lambda[1] > 1e-6 * n) || !(lambda[1] > 4.0 * lambda[0])) return false;
+  plane.normal = eig.eigenvectors().col(0).normalized();
+  plane.d = -plane.normal.dot(centroid);
+  for (const Neighbor& nb : neighbors) {
+    if (std::abs(plane.normal.dot(nb.point.cast<double>()) + plane.d) > threshold_m) return false;
+  }
+  return true;
+}
+
+Eigen::Vector3d pointToWorld(const State& x, const Extrinsic& extrinsic,
+                             const Eigen::Vector3d& p_lidar) {
+  const Eigen::Vector3d p_imu = extrinsic.R_imu_lidar * p_lidar + extrinsic.p_imu_lidar;
+  return x.R_world_imu * p_imu + x.p_world_imu;
+}
+
+PointResidual pointToPlane(const State& x, const Extrinsic& extrinsic,
+                           const Eigen::Vector3d& p_lidar, const Plane& plane) {
+  // r = n^T (R Exp(dtheta) p_imu + p + dp) + d;  dr/ddtheta = -n^T R [p_imu]x = (p_imu x R^T n)^T
+  const Eigen::Vector3d p_imu = extrinsic.R_imu_lidar * p_lidar + extrinsic.p_imu_lidar;
+  PointResidual out;
+  out.residual = plane.normal.dot(x.R_world_imu * p_imu + x.p_world_imu) + plane.d;
+  out.h.head<3>() = p_imu.cross(x.R_world_imu.transpose() * plane.normal);
+  out.h.tail<3>() = plane.normal;
+  return out;
+}
+
+PointOutcome fusePoint(PointwiseEkf& filter, const IkdTree& map, const Extrinsic& extrinsic,
+                       const PointUpdateConfig& config, const Eigen::Vector3d& p_lidar,
+                       std::vector<Neighbor>& scratch, Eigen::Vector3d& p_world) {
+  p_world = pointToWorld(filter.state(), extrinsic, p_lidar);
+  map.knn(p_world.cast<float>(), config.knn, static_cast<float>(config.max_neighbor_distance_m),
+          scratch);
+  Plane plane;
+  if (!fitPlane(scratch, static_cast<std::size_t>(config.knn), config.plane_threshold_m, plane)) {
+    return PointOutcome::kNoPlane;
+  }
+  const PointResidual res = pointToPlane(filter.state(), extrinsic, p_lidar, plane);
+  if (std::abs(res.residual) > config.max_residual_m) return PointOutcome::kRejected;
+  filter.updatePoseScalar(res.h, res.residual, config.point_noise_m * config.point_noise_m);
+  p_world = pointToWorld(filter.state(), extrinsic, p_lidar);
+  return PointOutcome::kFused;
+}
+
+}  // namespace pointwise_lio::core
