@@ -1,0 +1,175 @@
+// Throughput of the incremental k-d tree (IkdTree) for the LIO map workload, against brute force
+// and against rebuilding a static nanoflann tree every scan. Prints figures; no thresholds.
+//
+//   bench_ikd_tree_bench [scans=300] [points_per_scan=4000]
+//
+// Scene: ground plane, two walls and a ceiling-free street, scanned by a sensor that moves 1 m per
+// scan along x (a 10 Hz, 10 m/s drive); the map is voxel-thinned at 0.5 m and windowed to a
+// 100 m cube around the sensor, as the pipeline does.
+#include <nanoflann.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <vector>
+
+#include "pointwise_lio/core/ikd_tree.hpp"
+
+namespace {
+
+using pointwise_lio::core::Box3;
+using pointwise_lio::core::IkdTree;
+using pointwise_lio::core::IkdTreeConfig;
+using pointwise_lio::core::Neighbor;
+using Cloud = std::vector<Eigen::Vector3f>;
+
+double nowS() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+// One scan: rays from the sensor at height 1.5 m hit the ground z=0 or walls at y=+-12 m.
+Cloud scanAt(float x, std::size_t n, std::mt19937& rng) {
+  std::uniform_real_distribution<float> azimuth(-M_PI, M_PI), elev(-0.4f, 0.3f);
+  std::normal_distribution<float> noise(0.0f, 0.02f);
+  const Eigen::Vector3f origin(x, 0.0f, 1.5f);
+  Cloud c;
+  while (c.size() < n) {
+    const float a = azimuth(rng), e = elev(rng);
+    const Eigen::Vector3f d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
+    float t = 1e9f;
+    if (d.z() < -1e-3f) t = std::min(t, -origin.z() / d.z());
+    if (std::abs(d.y()) > 1e-3f) t = std::min(t, (d.y() > 0 ? 12.0f : -12.0f) / d.y());
+    if (t > 60.0f) continue;
+    c.push_back(origin + (t + noise(rng)) * d);
+  }
+  return c;
+}
+
+struct CloudAdaptor {
+  const Cloud* pts;
+  std::size_t kdtree_get_point_count() const { return pts->size(); }
+  float kdtree_get_pt(std::size_t i, std::size_t dim) const { return (*pts)[i][dim]; }
+  template <class B>
+  bool kdtree_get_bbox(B&) const {
+    return false;
+  }
+};
+using StaticTree = nanoflann::KDTreeSingleIndexAdaptor<
+    nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>, CloudAdaptor, 3, std::uint32_t>;
+
+void bruteKnn(const Cloud& map, const Eigen::Vector3f& q, int k, std::vector<float>& d2) {
+  d2.clear();
+  for (const auto& p : map) d2.push_back((p - q).squaredNorm());
+  std::partial_sort(d2.begin(), d2.begin() + std::min<std::size_t>(k, d2.size()), d2.end());
+}
+
+struct Timer {
+  double total = 0.0, start = 0.0;
+  void begin() { start = nowS(); }
+  void end() { total += nowS() - start; }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int scans = argc > 1 ? std::atoi(argv[1]) : 300;
+  const std::size_t per_scan = argc > 2 ? std::strtoul(argv[2], nullptr, 10) : 4000;
+  const int k = 5;
+  const float max_d = 5.0f;
+  std::mt19937 rng(7);
+  IkdTreeConfig config;
+  config.voxel_size_m = 0.5;
+  IkdTree tree(config);
+  Timer insert_t, window_t, search_t, nano_build_t, nano_search_t;
+  std::size_t inserted = 0, offered = 0, removed = 0, queries = 0, nano_queries = 0;
+  std::size_t max_nodes = 0;
+  std::vector<Neighbor> out;
+  std::vector<std::uint32_t> idx(k);
+  std::vector<float> dist(k);
+  for (int s = 0; s < scans; ++s) {
+    const float x = static_cast<float>(s);
+    const Cloud scan = scanAt(x, per_scan, rng);
+    // The LIO step: search every point of the new scan, then insert it, then move the window.
+    if (s > 0) {
+      search_t.begin();
+      for (const auto& q : scan) tree.knn(q, k, max_d, out);
+      search_t.end();
+      queries += scan.size();
+    }
+    insert_t.begin();
+    inserted += tree.insert(scan);
+    insert_t.end();
+    offered += scan.size();
+    Box3 window;
+    window.min = Eigen::Vector3f(x - 50.0f, -50.0f, -50.0f);
+    window.max = Eigen::Vector3f(x + 50.0f, 50.0f, 50.0f);
+    window_t.begin();
+    removed += tree.deleteOutside(window);
+    window_t.end();
+    max_nodes = std::max(max_nodes, tree.nodeCount());
+    // Baseline: a static nanoflann tree rebuilt over the same live map every 10th scan (the map
+    // copy is not timed, which favours nanoflann), searched with the same queries.
+    if (s % 10 == 9) {
+      const Cloud map = tree.points();
+      CloudAdaptor adaptor{&map};
+      nano_build_t.begin();
+      StaticTree nano(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+      nano_build_t.end();
+      nano_search_t.begin();
+      for (const auto& q : scan) nano.knnSearch(q.data(), k, idx.data(), dist.data());
+      nano_search_t.end();
+      nano_queries += scan.size();
+    }
+  }
+  const double nano_builds = scans / 10;
+  std::printf("workload: %d scans x %zu points, voxel %.2f m, window 100 m, k=%d, bound %.1f m\n",
+              scans, per_scan, config.voxel_size_m, k, max_d);
+  std::printf("map: %zu live points, %zu nodes (max %zu), %zu partial rebuilds\n", tree.size(),
+              tree.nodeCount(), max_nodes, tree.rebuildCount());
+  std::printf("ikd insert (thinned):  %8.3f ms/scan  %6.2f Mpts/s offered, %zu kept\n",
+              1e3 * insert_t.total / scans, 1e-6 * offered / insert_t.total, inserted);
+  std::printf("ikd window delete:     %8.3f ms/scan  %zu points removed\n",
+              1e3 * window_t.total / scans, removed);
+  std::printf("ikd knn:               %8.3f us/query %6.2f Mq/s\n", 1e6 * search_t.total / queries,
+              1e-6 * queries / search_t.total);
+  std::printf("ikd incremental total: %8.3f ms/scan (insert + window)\n",
+              1e3 * (insert_t.total + window_t.total) / scans);
+  std::printf("nanoflann rebuild:     %8.3f ms/scan (static tree over the live map)\n",
+              1e3 * nano_build_t.total / nano_builds);
+  std::printf("nanoflann knn:         %8.3f us/query (exact k, no distance bound)\n",
+              1e6 * nano_search_t.total / nano_queries);
+
+  // Brute force on the final map: a few queries suffice for its cost per query.
+  const Cloud map = tree.points();
+  std::vector<float> d2;
+  Timer brute_t;
+  const int brute_queries = 200;
+  const Cloud probe = scanAt(static_cast<float>(scans - 1), brute_queries, rng);
+  brute_t.begin();
+  for (const auto& q : probe) bruteKnn(map, q, k, d2);
+  brute_t.end();
+  std::printf("brute-force knn:       %8.3f us/query over %zu points\n",
+              1e6 * brute_t.total / brute_queries, map.size());
+
+  // Box delete throughput on a fresh copy of the map: 1000 random 4 m boxes.
+  IkdTree boxes(config);
+  boxes.build(map);
+  std::uniform_real_distribution<float> ux(scans - 50.0f, scans + 50.0f), uy(-14.0f, 14.0f);
+  std::size_t box_deleted = 0;
+  Timer box_t;
+  box_t.begin();
+  for (int j = 0; j < 1000; ++j) {
+    Box3 b;
+    b.min = Eigen::Vector3f(ux(rng), uy(rng), -1.0f);
+    b.max = b.min + Eigen::Vector3f(4.0f, 4.0f, 4.0f);
+    box_deleted += boxes.deleteBox(b);
+  }
+  box_t.end();
+  std::printf("ikd deleteBox (4 m):   %8.3f us/box   %zu points deleted, %zu rebuilds\n",
+              1e6 * box_t.total / 1000, box_deleted, boxes.rebuildCount());
+  return 0;
+}
