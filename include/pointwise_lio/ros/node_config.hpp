@@ -1,0 +1,71 @@
+// Settings of the ROS node (frames, outputs, queues), in the `node/` parameter section. Like the
+// core config structs, the fields are listed once in visit(), which the parameter loader and the
+// start-up log use; validate() throws core::ConfigError naming the parameter.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+namespace pointwise_lio::ros1 {
+
+struct NodeConfig {
+  // Frames (REP 105). The odom frame is the estimator's world frame: gravity-aligned, z up,
+  // origin at the IMU's first position.
+  std::string map_frame = "map";
+  std::string odom_frame = "odom";
+  std::string base_frame = "base_link";
+  std::string imu_frame = "imu_link";
+  std::string lidar_frame = "lidar_link";
+  /// T_base_imu: maps a point from the IMU frame into the base frame (p_base = R p_imu + t).
+  std::vector<double> base_imu_translation = {0.0, 0.0, 0.0};  ///< m, IMU origin in base frame
+  std::vector<double> base_imu_rotation = {1, 0, 0, 0, 1, 0, 0, 0, 1};  ///< row-major 3x3
+  bool publish_tf = true;             ///< map->odom, odom->base and the static base->imu->lidar
+  /// Odometry is published for every estimate the pipeline emits (every IMU sample by default;
+  /// see odometry_every_n_points), at most this often. 0: no cap.
+  double odometry_max_rate_hz = 2000.0;
+  bool publish_path = true;
+  int path_max_poses = 20000;         ///< oldest poses are dropped beyond this
+  double path_min_spacing_m = 0.05;   ///< a pose is added once the base moved this far
+  bool publish_registered_scan = true;
+  double map_publish_period_s = 2.0;  ///< local map publishing period (0: never)
+  /// When set, map.pcd and trajectory.tum are written there on shutdown (also on SIGINT and
+  /// SIGTERM), and it is the default folder of the save services.
+  std::string output_dir;
+  int imu_subscriber_queue = 2000;    ///< roscpp subscriber queue lengths (messages)
+  int lidar_subscriber_queue = 10;
+  int max_pending_imu = 4000;         ///< worker queue bounds; the oldest entry is dropped
+  int max_pending_scans = 4;          ///<   and counted when input outpaces processing
+  double input_timeout_s = 2.0;       ///< warn when a stream is silent this long
+
+  template <class V>
+  void visit(V& v) {
+    v("map_frame", map_frame, "", "REP 105 map frame");
+    v("odom_frame", odom_frame, "", "REP 105 odom frame (the estimator's world frame)");
+    v("base_frame", base_frame, "", "robot body frame");
+    v("imu_frame", imu_frame, "", "IMU frame");
+    v("lidar_frame", lidar_frame, "", "LiDAR frame");
+    v("base_imu_translation", base_imu_translation, "m", "T_base_imu translation [x, y, z]");
+    v("base_imu_rotation", base_imu_rotation, "", "T_base_imu rotation, row-major 3x3");
+    v("publish_tf", publish_tf, "", "publish map->odom->base and static base->imu->lidar");
+    v("odometry_max_rate", odometry_max_rate_hz, "Hz", "odometry publishing cap (0: none)");
+    v("publish_path", publish_path, "", "publish nav_msgs/Path");
+    v("path_max_poses", path_max_poses, "", "longest published path");
+    v("path_min_spacing", path_min_spacing_m, "m", "distance between path poses");
+    v("publish_registered_scan", publish_registered_scan, "", "publish scans in the odom frame");
+    v("map_publish_period", map_publish_period_s, "s", "local map period (0: never)");
+    v("output_dir", output_dir, "", "save map and trajectory here on shutdown (empty: off)");
+    v("imu_subscriber_queue", imu_subscriber_queue, "", "IMU subscriber queue length");
+    v("lidar_subscriber_queue", lidar_subscriber_queue, "", "LiDAR subscriber queue length");
+    v("max_pending_imu", max_pending_imu, "", "IMU samples waiting for the worker");
+    v("max_pending_scans", max_pending_scans, "", "scans waiting for the worker");
+    v("input_timeout", input_timeout_s, "s", "warn when an input is silent this long");
+  }
+  /// Throws core::ConfigError naming the parameter (node/<name>).
+  void validate() const;
+
+  Eigen::Isometry3d T_base_imu() const;
+};
+
+}  // namespace pointwise_lio::ros1

@@ -1,0 +1,104 @@
+// LioNode services (save_map, save_trajectory, reset) and saving on shutdown. The data is copied
+// under pipeline_mutex_ and written outside it, atomically (file_io.hpp).
+#include "pointwise_lio/ros/file_io.hpp"
+#include "pointwise_lio/ros/lio_node.hpp"
+
+namespace pointwise_lio::ros1 {
+namespace {
+
+std::string parentDirectory(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  if (slash == std::string::npos || slash == 0) return slash == 0 ? "/" : "";
+  return path.substr(0, slash);
+}
+
+template <class Write>
+SaveResult writeFile(const std::string& path, const char* what, std::size_t count, Write write) {
+  SaveResult result;
+  result.path = path;
+  if (path.empty()) {
+    result.message = std::string("no path given and node/output_dir is not set: nowhere to save the ") + what;
+    return result;
+  }
+  try {
+    const std::string dir = parentDirectory(path);
+    if (!dir.empty()) makeDirectories(dir);
+    write();
+    result.success = true;
+    result.message = "saved " + std::to_string(count) + " " + what + " to " + path;
+  } catch (const std::exception& error) {
+    result.message = std::string("could not save the ") + what + ": " + error.what();
+  }
+  return result;
+}
+
+}  // namespace
+
+SaveResult LioNode::saveMap(const std::string& requested_path) {
+  const std::string path = resolveOutputPath(requested_path, config_.output_dir, "map.pcd");
+  std::vector<Eigen::Vector3f> points;
+  {
+    std::lock_guard<std::mutex> lock(pipeline_mutex_);
+    if (!path.empty()) points = pipeline_->mapPoints();
+  }
+  return writeFile(path, "map points", points.size(), [&] { writePcd(path, points); });
+}
+
+SaveResult LioNode::saveTrajectory(const std::string& requested_path) {
+  const std::string path = resolveOutputPath(requested_path, config_.output_dir, "trajectory.tum");
+  std::vector<core::Odometry> poses;
+  {
+    std::lock_guard<std::mutex> lock(pipeline_mutex_);
+    if (!path.empty()) poses = trajectory_;
+  }
+  return writeFile(path, "poses", poses.size(), [&] { writeTum(path, poses); });
+}
+
+bool LioNode::saveMapService(SaveMap::Request& req, SaveMap::Response& res) {
+  const SaveResult result = saveMap(req.path);
+  if (result.success) ROS_INFO_STREAM("pointwise_lio: " << result.message);
+  else ROS_ERROR_STREAM("pointwise_lio: save_map: " << result.message);
+  res.success = result.success;
+  res.message = result.message;
+  res.path = result.path;
+  return true;
+}
+
+bool LioNode::saveTrajectoryService(SaveTrajectory::Request& req, SaveTrajectory::Response& res) {
+  const SaveResult result = saveTrajectory(req.path);
+  if (result.success) ROS_INFO_STREAM("pointwise_lio: " << result.message);
+  else ROS_ERROR_STREAM("pointwise_lio: save_trajectory: " << result.message);
+  res.success = result.success;
+  res.message = result.message;
+  res.path = result.path;
+  return true;
+}
+
+bool LioNode::resetService(std_srvs::Trigger::Request& /*req*/, std_srvs::Trigger::Response& res) {
+  std::size_t poses = 0;
+  {
+    std::lock_guard<std::mutex> lock(pipeline_mutex_);
+    pipeline_->reset();
+    poses = trajectory_.size();
+    trajectory_.clear();
+    path_.clear();
+    last_odometry_published_t_ = -1.0;
+    last_init_state_ = -1;
+  }
+  res.success = true;
+  res.message = "estimator, map, path and trajectory cleared (" + std::to_string(poses) +
+                " poses dropped); re-initialising from the next IMU data";
+  ROS_WARN_STREAM("pointwise_lio: reset: " << res.message);
+  return true;
+}
+
+void LioNode::saveOnShutdown() {
+  if (saved_on_shutdown_ || config_.output_dir.empty()) return;
+  saved_on_shutdown_ = true;
+  for (const SaveResult& result : {saveMap(""), saveTrajectory("")}) {
+    // rosconsole may already be shut down here; stderr always works.
+    std::fprintf(stderr, "[pointwise_lio] on shutdown: %s\n", result.message.c_str());
+  }
+}
+
+}  // namespace pointwise_lio::ros1
