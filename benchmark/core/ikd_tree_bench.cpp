@@ -9,10 +9,10 @@
 #include <nanoflann.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <random>
 #include <vector>
 
@@ -26,9 +26,11 @@ using pointwise_lio::core::IkdTreeConfig;
 using pointwise_lio::core::Neighbor;
 using Cloud = std::vector<Eigen::Vector3f>;
 
+// Thread CPU time: the machine is shared, wall time would measure the neighbours too.
 double nowS() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 // One scan: rays from the sensor at height 1.5 m hit the ground z=0 or walls at y=+-12 m.
@@ -79,7 +81,7 @@ int main(int argc, char** argv) {
   const int scans = argc > 1 ? std::atoi(argv[1]) : 300;
   const std::size_t per_scan = argc > 2 ? std::strtoul(argv[2], nullptr, 10) : 4000;
   const int k = 5;
-  const float max_d = 5.0f;
+  const float max_d = 1.5f;  // FilterConfig::max_neighbor_distance_m
   std::mt19937 rng(7);
   IkdTreeConfig config;
   config.voxel_size_m = 0.5;
@@ -143,17 +145,40 @@ int main(int argc, char** argv) {
   std::printf("nanoflann knn:         %8.3f us/query (exact k, no distance bound)\n",
               1e6 * nano_search_t.total / nano_queries);
 
-  // Brute force on the final map: a few queries suffice for its cost per query.
+  // Static comparison on the final map, same probes for every method.
   const Cloud map = tree.points();
+  const Cloud probe = scanAt(static_cast<float>(scans - 1), 20000, rng);
+  IkdTree fresh(config);
+  Timer fresh_build_t, fresh_t, incr_t, nano_t, nano_one_t, brute_t;
+  fresh_build_t.begin();
+  fresh.build(map);
+  fresh_build_t.end();
+  CloudAdaptor adaptor{&map};
+  nano_one_t.begin();
+  StaticTree nano(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  nano_one_t.end();
+  incr_t.begin();
+  for (const auto& q : probe) tree.knn(q, k, max_d, out);
+  incr_t.end();
+  fresh_t.begin();
+  for (const auto& q : probe) fresh.knn(q, k, max_d, out);
+  fresh_t.end();
+  nano_t.begin();
+  for (const auto& q : probe) nano.knnSearch(q.data(), k, idx.data(), dist.data());
+  nano_t.end();
   std::vector<float> d2;
-  Timer brute_t;
-  const int brute_queries = 200;
-  const Cloud probe = scanAt(static_cast<float>(scans - 1), brute_queries, rng);
+  const std::size_t brute_queries = 200;
   brute_t.begin();
-  for (const auto& q : probe) bruteKnn(map, q, k, d2);
+  for (std::size_t j = 0; j < brute_queries; ++j) bruteKnn(map, probe[j], k, d2);
   brute_t.end();
-  std::printf("brute-force knn:       %8.3f us/query over %zu points\n",
-              1e6 * brute_t.total / brute_queries, map.size());
+  const double n_probe = static_cast<double>(probe.size());
+  std::printf("final map (%zu points), %zu probes:\n", map.size(), probe.size());
+  std::printf("  build: ikd %.3f ms, nanoflann %.3f ms\n", 1e3 * fresh_build_t.total,
+              1e3 * nano_one_t.total);
+  std::printf("  knn us/query: ikd incremental %.3f, ikd freshly built %.3f, nanoflann %.3f, "
+              "brute force %.1f\n",
+              1e6 * incr_t.total / n_probe, 1e6 * fresh_t.total / n_probe,
+              1e6 * nano_t.total / n_probe, 1e6 * brute_t.total / brute_queries);
 
   // Box delete throughput on a fresh copy of the map: 1000 random 4 m boxes.
   IkdTree boxes(config);

@@ -81,10 +81,12 @@ struct IkdTree::Impl {
   }
   std::uint32_t sizeOf(std::int32_t i) const { return i == kNone ? 0 : nodes[i].size; }
 
-  std::int32_t allocate(const Eigen::Vector3f& p) {
+  // Single inserts reuse freed slots; rebuilt sub-trees are appended in pre-order (contiguous,
+  // cache friendly) and compact() reclaims the holes once they outnumber the nodes in use.
+  std::int32_t allocate(const Eigen::Vector3f& p, bool reuse_free_slot) {
     Node n;
     n.point = n.box_min = n.box_max = p;
-    if (!free_list.empty()) {
+    if (reuse_free_slot && !free_list.empty()) {
       const std::int32_t i = free_list.back();
       free_list.pop_back();
       nodes[i] = n;
@@ -92,6 +94,29 @@ struct IkdTree::Impl {
     }
     nodes.push_back(n);
     return static_cast<std::int32_t>(nodes.size() - 1);
+  }
+
+  // Copies the reachable nodes in pre-order into a fresh arena; the tree structure is unchanged.
+  void compact() {
+    std::vector<Node> packed;
+    packed.reserve(sizeOf(root));
+    const auto copy = [&](const auto& self, std::int32_t i) -> std::int32_t {
+      if (i == kNone) return kNone;
+      const auto j = static_cast<std::int32_t>(packed.size());
+      packed.push_back(nodes[i]);
+      const std::int32_t left = self(self, nodes[i].left);
+      const std::int32_t right = self(self, nodes[i].right);
+      packed[j].left = left;
+      packed[j].right = right;
+      return j;
+    };
+    root = copy(copy, root);
+    nodes.swap(packed);
+    free_list.clear();
+  }
+
+  void compactIfSparse() {
+    if (free_list.size() > 1024 && free_list.size() > nodes.size() / 2) compact();
   }
 
   void release(std::int32_t i) {
@@ -150,7 +175,7 @@ struct IkdTree::Impl {
                      [axis](const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
                        return a[axis] < b[axis];
                      });
-    const std::int32_t i = allocate(pts[mid]);
+    const std::int32_t i = allocate(pts[mid], false);
     nodes[i].axis = static_cast<std::uint8_t>(axis);
     const std::int32_t left = buildRange(pts, lo, mid);
     const std::int32_t right = buildRange(pts, mid + 1, hi);
@@ -198,7 +223,7 @@ struct IkdTree::Impl {
   // Adds p as a leaf, then rebuilds the top-most sub-tree on its path that crossed a threshold.
   void insertPoint(const Eigen::Vector3f& p) {
     if (root == kNone) {
-      root = allocate(p);
+      root = allocate(p, true);
       return;
     }
     path.clear();
@@ -210,7 +235,7 @@ struct IkdTree::Impl {
       i = p[n.axis] < n.point[n.axis] ? n.left : n.right;
     }
     const std::int32_t parent = path.back();
-    const std::int32_t leaf = allocate(p);
+    const std::int32_t leaf = allocate(p, true);
     nodes[leaf].axis = static_cast<std::uint8_t>((nodes[parent].axis + 1) % 3);
     Node& pn = nodes[parent];
     (p[pn.axis] < pn.point[pn.axis] ? pn.left : pn.right) = leaf;
@@ -297,31 +322,47 @@ struct IkdTree::Impl {
     return true;
   }
 
-  void knn(std::int32_t i, const Eigen::Vector3f& q, std::size_t k, float max_d2,
-           std::vector<Neighbor>& out) const {
-    const auto bound = [&] { return out.size() < k ? max_d2 : out.back().squared_distance; };
+  // k-nearest search state: results nearest first; `worst` is the pruning bound, max_d2 until
+  // k points are found, then the k-th squared distance.
+  struct KnnQuery {
+    Eigen::Vector3f q;
+    std::size_t k;
+    float worst;
+    std::vector<Neighbor>* out;
+
+    void offer(const Eigen::Vector3f& p, float d2) {
+      if (out->size() == k) {
+        if (d2 >= worst) return;
+        out->pop_back();
+      }
+      auto at = std::upper_bound(out->begin(), out->end(), d2, [](float d, const Neighbor& nb) {
+        return d < nb.squared_distance;
+      });
+      out->insert(at, Neighbor{p, d2});
+      if (out->size() == k) worst = out->back().squared_distance;
+    }
+  };
+
+  float boxDistance(std::int32_t c, const Eigen::Vector3f& q) const {
+    return c == kNone ? kInf : squaredDistanceToBox(q, nodes[c].box_min, nodes[c].box_max);
+  }
+
+  // Visits the nearer child (by live bounding box) first; an empty box is infinitely far and the
+  // bound is finite, so lazily tagged sub-trees are never entered.
+  void knn(std::int32_t i, KnnQuery& s) const {
     const Node& n = nodes[i];
     if (!n.point_deleted) {
-      const float d2 = (n.point - q).squaredNorm();
-      if (d2 <= max_d2 && (out.size() < k || d2 < out.back().squared_distance)) {
-        if (out.size() == k) out.pop_back();
-        auto at = std::upper_bound(out.begin(), out.end(), d2, [](float d, const Neighbor& nb) {
-          return d < nb.squared_distance;
-        });
-        out.insert(at, Neighbor{n.point, d2});
-      }
+      const float d2 = (n.point - s.q).squaredNorm();
+      if (d2 <= s.worst) s.offer(n.point, d2);
     }
     std::int32_t near = n.left, far = n.right;
-    float near_d2 = live(near) ? squaredDistanceToBox(q, nodes[near].box_min, nodes[near].box_max)
-                               : kInf;
-    float far_d2 =
-        live(far) ? squaredDistanceToBox(q, nodes[far].box_min, nodes[far].box_max) : kInf;
+    float near_d2 = boxDistance(near, s.q), far_d2 = boxDistance(far, s.q);
     if (far_d2 < near_d2) {
       std::swap(near, far);
       std::swap(near_d2, far_d2);
     }
-    if (near_d2 <= bound() && near_d2 < kInf) knn(near, q, k, max_d2, out);
-    if (far_d2 <= bound() && far_d2 < kInf) knn(far, q, k, max_d2, out);
+    if (near_d2 <= s.worst) knn(near, s);
+    if (far_d2 <= s.worst) knn(far, s);
   }
 };
 
@@ -346,6 +387,7 @@ std::size_t IkdTree::insert(const std::vector<Eigen::Vector3f>& points) {
   std::size_t added = 0;
   for (const auto& p : points)
     if (isFinite(p) && impl_->insertThinned(p)) ++added;
+  impl_->compactIfSparse();
   return added;
 }
 
@@ -360,6 +402,7 @@ std::size_t IkdTree::deleteBox(const Box3& box) {
   const auto inside = [&](const Eigen::Vector3f& p) { return box.contains(p); };
   std::size_t count = 0;
   impl_->root = impl_->erase(impl_->root, classify, inside, count);
+  impl_->compactIfSparse();
   return count;
 }
 
@@ -374,6 +417,7 @@ std::size_t IkdTree::deleteOutside(const Box3& box) {
   const auto outside = [&](const Eigen::Vector3f& p) { return !box.contains(p); };
   std::size_t count = 0;
   impl_->root = impl_->erase(impl_->root, classify, outside, count);
+  impl_->compactIfSparse();
   return count;
 }
 
@@ -381,16 +425,23 @@ void IkdTree::knn(const Eigen::Vector3f& query, int k, float max_distance_m,
                   std::vector<Neighbor>& out) const {
   out.clear();
   if (k <= 0 || impl_->live(impl_->root) == 0 || !(max_distance_m >= 0.0f)) return;
-  const float max_d2 = max_distance_m * max_distance_m;
-  const auto& r = impl_->nodes[impl_->root];
-  if (squaredDistanceToBox(query, r.box_min, r.box_max) > max_d2) return;
-  out.reserve(static_cast<std::size_t>(k) + 1);
-  impl_->knn(impl_->root, query, static_cast<std::size_t>(k), max_d2, out);
+  // Finite bound (see Impl::knn): an infinite max distance means "any distance".
+  const float max_d2 =
+      std::min(max_distance_m * max_distance_m, std::numeric_limits<float>::max());
+  if (impl_->boxDistance(impl_->root, query) > max_d2) return;
+  out.reserve(static_cast<std::size_t>(k));
+  Impl::KnnQuery search{query, static_cast<std::size_t>(k), max_d2, &out};
+  impl_->knn(impl_->root, search);
 }
 
 std::size_t IkdTree::size() const { return impl_->live(impl_->root); }
 std::size_t IkdTree::nodeCount() const { return impl_->sizeOf(impl_->root); }
 std::size_t IkdTree::rebuildCount() const { return impl_->rebuilds; }
+std::size_t IkdTree::memoryBytes() const {
+  return sizeof(Impl) + impl_->nodes.capacity() * sizeof(Impl::Node) +
+         (impl_->free_list.capacity() + impl_->path.capacity()) * sizeof(std::int32_t) +
+         impl_->scratch.capacity() * sizeof(Eigen::Vector3f);
+}
 
 std::vector<Eigen::Vector3f> IkdTree::points() const {
   std::vector<Eigen::Vector3f> out;
@@ -400,8 +451,9 @@ std::vector<Eigen::Vector3f> IkdTree::points() const {
 }
 
 void IkdTree::clear() {
-  impl_->nodes.clear();
-  impl_->free_list.clear();
+  impl_->nodes = {};
+  impl_->free_list = {};
+  impl_->scratch = {};
   impl_->root = kNone;
 }
 

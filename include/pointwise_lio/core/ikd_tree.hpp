@@ -62,6 +62,7 @@ class IkdTree {
   std::size_t size() const;           ///< live points
   std::size_t nodeCount() const;      ///< nodes incl. lazily deleted ones not yet removed
   std::size_t rebuildCount() const;   ///< partial rebuilds done so far
+  std::size_t memoryBytes() const;    ///< heap held by the tree (node arena and scratch)
   std::vector<Eigen::Vector3f> points() const;  ///< all live points
   void clear();
   const IkdTreeConfig& config() const;

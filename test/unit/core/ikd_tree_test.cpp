@@ -229,7 +229,7 @@ TEST(IkdTree, MemoryStaysBoundedUnderMovingWindow) {
   IkdTree tree(config);
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> u(-10.0f, 10.0f);
-  std::size_t max_nodes_late = 0, max_nodes_early = 0;
+  std::size_t max_nodes_late = 0, max_nodes_early = 0, max_bytes_late = 0, max_bytes_early = 0;
   const float half = 15.0f;
   for (int step = 0; step < 300; ++step) {
     const Eigen::Vector3f centre(0.5f * step, 0.0f, 0.0f);  // sensor moves 0.5 m per scan
@@ -241,14 +241,18 @@ TEST(IkdTree, MemoryStaysBoundedUnderMovingWindow) {
     window.max = centre + Eigen::Vector3f::Constant(half);
     tree.deleteOutside(window);
     ASSERT_GE(tree.nodeCount(), tree.size());
-    (step < 150 ? max_nodes_early : max_nodes_late) =
-        std::max(step < 150 ? max_nodes_early : max_nodes_late, tree.nodeCount());
+    std::size_t& max_nodes = step < 150 ? max_nodes_early : max_nodes_late;
+    std::size_t& max_bytes = step < 150 ? max_bytes_early : max_bytes_late;
+    max_nodes = std::max(max_nodes, tree.nodeCount());
+    max_bytes = std::max(max_bytes, tree.memoryBytes());
   }
   // Steady state: the window holds about 20 x 20 x 4 m / 0.3^3 voxels at most.
   const double voxels_in_window = 20.0 * 20.0 * 4.0 / (0.3 * 0.3 * 0.3);
   EXPECT_LT(static_cast<double>(tree.size()), voxels_in_window);
   EXPECT_LT(static_cast<double>(max_nodes_late), 3.0 * voxels_in_window);
   EXPECT_LT(max_nodes_late, max_nodes_early * 3 / 2) << "node count keeps growing";
+  EXPECT_LT(max_bytes_late, max_bytes_early * 3 / 2) << "the node arena keeps growing";
+  EXPECT_LT(static_cast<double>(max_bytes_late), 4.0 * 64.0 * voxels_in_window);
   EXPECT_GT(tree.rebuildCount(), 0u);
   for (const auto& p : tree.points()) EXPECT_GT(p.x(), 0.5f * 299 - half - 1e-3f);
 }
