@@ -48,6 +48,17 @@ struct CloudResult {
   std::size_t dropped_body = 0;       ///< inside cloud/body_box
 };
 
+namespace detail {
+/// The time interpretation kept for one cloud layout once it was decided with confidence.
+struct TimeCache {
+  bool valid = false;
+  std::string signature;  ///< layout it belongs to
+  std::string unit = "s";
+  bool absolute = false;
+  bool from_config = false;
+};
+}  // namespace detail
+
 class CloudAdapter {
  public:
   /// Points nearer than min_range_m or farther than max_range_m are dropped (pass the core's
@@ -73,12 +84,13 @@ class CloudAdapter {
   const CloudInputConfig& config() const { return config_; }
 
  private:
-  void filterAndFinish(CloudResult& result) const;
+  void filterAndFinish(CloudResult& result);
   void noteDecision(CloudResult& result);
 
   CloudInputConfig config_;
   double min_range_m_;
   double max_range_m_;
+  detail::TimeCache time_cache_;
   bool have_decision_ = false;
   CloudTimeDecision last_decision_;
 };

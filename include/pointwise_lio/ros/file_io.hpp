@@ -14,6 +14,8 @@ namespace pointwise_lio::ros1 {
 
 /// TUM trajectory: "t x y z qx qy qz qw" per line (IMU frame in world), 9 decimals for time.
 void writeTum(const std::string& path, const std::vector<core::Odometry>& odometry);
+/// One TUM line with its newline (for writers that accumulate text instead of poses).
+std::string tumLine(const core::Odometry& odometry);
 
 /// Binary PCD v0.7, fields x y z float32, unorganised (WIDTH = n, HEIGHT = 1).
 void writePcd(const std::string& path, const std::vector<Eigen::Vector3f>& points);

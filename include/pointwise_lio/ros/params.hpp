@@ -7,6 +7,7 @@
 #pragma once
 
 #include <map>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -14,6 +15,9 @@
 
 namespace ros {
 class NodeHandle;
+}
+namespace XmlRpc {
+class XmlRpcValue;
 }
 
 namespace pointwise_lio::ros1 {
@@ -59,12 +63,15 @@ class ParamTree {
   };
   const Entry* find(const std::string& key);
   std::map<std::string, Entry> entries_;
-  std::map<std::string, bool> known_;  // every key any read() asked for
+  std::set<std::string> known_;  // every key any read() asked for
 };
 
 /// Builds a ParamTree from every parameter under nh's namespace (nested namespaces become
-/// "a/b" keys), origin "rosparam". Implemented in src/ros/params_ros.cpp.
+/// "a/b" keys), origin "rosparam <namespace>". Needs a master. In src/ros/params_ros.cpp.
 ParamTree paramTreeFromNodeHandle(const ros::NodeHandle& nh);
+/// Merges an XmlRpc struct (what getParam(namespace) returns) into `tree`; no master needed.
+void mergeXmlRpc(ParamTree& tree, const XmlRpc::XmlRpcValue& value, const std::string& origin,
+                 const std::string& prefix = "");
 
 /// Fills any visit()-able struct from a ParamTree (or any source with the same read()s).
 template <class Source>

@@ -1,0 +1,216 @@
+// CloudAdapter: PointCloud2 / Livox CustomMsg -> core::Scan with absolute per-point times.
+#include "pointwise_lio/ros/cloud_adapter.hpp"
+
+#include <ros/serialization.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "cloud_fields.hpp"
+#include "cloud_time.hpp"
+#include "livox_parser.hpp"
+
+namespace pointwise_lio::ros1 {
+namespace {
+
+// Valid returns of one message before timing, in message order.
+struct RawPoints {
+  std::vector<Eigen::Vector3f> xyz;
+  std::vector<float> intensity;
+  std::vector<double> raw_time;  // only when the cloud has a time field
+  std::vector<int> ring;         // only when the cloud has a ring field
+};
+
+bool validPoint(const Eigen::Vector3f& p) {
+  return p.allFinite() && p.squaredNorm() > 1e-12f;
+}
+
+RawPoints readPoints(const sensor_msgs::PointCloud2& msg, const detail::CloudLayout& layout,
+                     std::size_t& dropped) {
+  RawPoints raw;
+  raw.xyz.reserve(layout.num_points);
+  for (std::size_t i = 0; i < layout.num_points; ++i) {
+    const std::uint8_t* p = layout.point(msg, i);
+    const Eigen::Vector3f xyz(static_cast<float>(layout.x.read(p)),
+                              static_cast<float>(layout.y.read(p)),
+                              static_cast<float>(layout.z.read(p)));
+    const double t = layout.time.present ? layout.time.read(p) : 0.0;
+    if (!validPoint(xyz) || !std::isfinite(t)) {
+      ++dropped;
+      continue;
+    }
+    raw.xyz.push_back(xyz);
+    raw.intensity.push_back(layout.intensity.present ? layout.intensity.read(p) : 0.0f);
+    if (layout.time.present) raw.raw_time.push_back(t);
+    if (layout.ring.present) raw.ring.push_back(static_cast<int>(layout.ring.read(p)));
+  }
+  return raw;
+}
+
+void appendPoints(const RawPoints& raw, const std::vector<double>& times, core::Scan& scan) {
+  scan.points.resize(raw.xyz.size());
+  for (std::size_t i = 0; i < raw.xyz.size(); ++i) {
+    scan.points[i].t = times[i];
+    scan.points[i].p_lidar = raw.xyz[i];
+    scan.points[i].intensity = raw.intensity[i];
+  }
+}
+
+std::string unitText(const CloudTimeDecision& d) {
+  return d.datatype + ", " + d.unit + ", " + (d.absolute ? "absolute" : "relative");
+}
+
+// Times from the time field: interpret once per layout (cached when confident), then convert.
+void timeFromField(const std::vector<double>& raw_time, const detail::CloudLayout& layout,
+                   double header_s, double stamp, const CloudInputConfig& config,
+                   detail::TimeCache& cache, CloudResult& result, std::vector<double>& times) {
+  detail::TimeFieldStats stats{raw_time.front(), raw_time.front(), raw_time.size()};
+  for (double t : raw_time) stats.min = std::min(stats.min, t), stats.max = std::max(stats.max, t);
+  if (!cache.valid || cache.signature != layout.signature) {
+    const auto interpretation =
+        detail::interpretTimeField(stats, layout.time.datatype, header_s, config);
+    if (!interpretation.warning.empty()) result.warnings.push_back(interpretation.warning);
+    cache = {interpretation.confident, layout.signature, interpretation.unit,
+             interpretation.absolute, interpretation.from_config};
+  }
+  auto& d = result.decision;
+  d.mode = CloudTimeDecision::Mode::kField;
+  d.field = layout.time.name;
+  d.datatype = detail::datatypeName(layout.time.datatype);
+  d.unit = cache.unit;
+  d.absolute = cache.absolute;
+  d.from_config = cache.from_config;
+  const double k = detail::unitScale(cache.unit);
+  // Relative offsets: from the header stamp, or ending at it when cloud/stamp is "end".
+  double base = stamp;
+  if (!cache.absolute && config.stamp == "end" && stats.max > 0.0) base -= stats.max * k;
+  const double shift = cache.absolute ? stamp - header_s : base;
+  for (std::size_t i = 0; i < raw_time.size(); ++i) times[i] = raw_time[i] * k + shift;
+  const std::string check = detail::checkScanTimes(stats.min * k + shift, stats.max * k + shift,
+                                                   stamp, config);
+  if (!check.empty()) result.warnings.push_back(check);
+}
+
+// No time field: azimuth over the sweep for spinning LiDARs, else the stamp for every point.
+void timeWithoutField(const RawPoints& raw, double stamp, const CloudInputConfig& config,
+                      CloudResult& result, std::vector<double>& times) {
+  bool spinning = config.lidar_kind == "spinning";
+  if (config.lidar_kind == "auto") {
+    spinning = !raw.ring.empty() || detail::azimuthCoverageDeg(raw.xyz) > 270.0;
+  }
+  auto& d = result.decision;
+  if (!spinning) {
+    d.mode = CloudTimeDecision::Mode::kSingleStamp;
+    return;  // times already hold the stamp
+  }
+  d.mode = CloudTimeDecision::Mode::kAzimuth;
+  const auto timing = detail::azimuthTiming(raw.xyz, raw.ring, config.scan_period_s);
+  const double base = config.stamp == "end" ? stamp - config.scan_period_s : stamp;
+  for (std::size_t i = 0; i < times.size(); ++i) times[i] = base + timing.offsets_s[i];
+}
+
+}  // namespace
+
+std::string CloudTimeDecision::summary() const {
+  std::ostringstream out;
+  out << layout << ": ";
+  switch (mode) {
+    case Mode::kField:
+      out << "per-point time from field '" << field << "' (" << unitText(*this) << ", "
+          << (from_config ? "configured" : "detected") << ")";
+      break;
+    case Mode::kAzimuth:
+      out << "no per-point time field; times estimated from azimuth over cloud/scan_period "
+             "(spinning LiDAR)";
+      break;
+    case Mode::kSingleStamp:
+      out << "no per-point time field; every point gets the header stamp (solid-state or "
+             "cloud/lidar_kind: solid_state)";
+      break;
+  }
+  return out.str();
+}
+
+bool CloudTimeDecision::operator==(const CloudTimeDecision& o) const {
+  return mode == o.mode && field == o.field && datatype == o.datatype && unit == o.unit &&
+         absolute == o.absolute && layout == o.layout;
+}
+
+CloudAdapter::CloudAdapter(CloudInputConfig config, double min_range_m, double max_range_m)
+    : config_(std::move(config)), min_range_m_(min_range_m), max_range_m_(max_range_m) {
+  config_.validate();
+}
+
+bool CloudAdapter::isLivoxDatatype(const std::string& datatype) {
+  return datatype == "livox_ros_driver/CustomMsg" || datatype == "livox_ros_driver2/CustomMsg";
+}
+
+bool CloudAdapter::isSupportedDatatype(const std::string& datatype) {
+  return datatype == "sensor_msgs/PointCloud2" || isLivoxDatatype(datatype);
+}
+
+CloudResult CloudAdapter::convert(const sensor_msgs::PointCloud2& msg, double stamp_override_s) {
+  CloudResult result;
+  result.points_in = static_cast<std::size_t>(msg.width) * msg.height;
+  detail::CloudLayout layout;
+  result.error = detail::parseCloudLayout(msg, config_.time_field, layout);
+  if (!result.error.empty()) return result;
+  const double header_s = msg.header.stamp.toSec();
+  const double stamp = std::isfinite(stamp_override_s) ? stamp_override_s : header_s;
+  result.scan.stamp = stamp;
+  RawPoints raw = readPoints(msg, layout, result.dropped_invalid);
+  if (raw.xyz.empty()) {
+    result.error = "all " + std::to_string(result.points_in) + " points are NaN, Inf or zero";
+    return result;
+  }
+  result.decision.layout = "PointCloud2 [" + layout.fields_text + "]";
+  std::vector<double> times(raw.xyz.size(), stamp);
+  if (layout.time.present) {
+    timeFromField(raw.raw_time, layout, header_s, stamp, config_, time_cache_, result, times);
+  } else {
+    timeWithoutField(raw, stamp, config_, result, times);
+  }
+  appendPoints(raw, times, result.scan);
+  filterAndFinish(result);
+  return result;
+}
+
+
+void CloudAdapter::filterAndFinish(CloudResult& result) {
+  auto& points = result.scan.points;
+  const bool box = config_.body_box.size() == 6;
+  const auto& b = config_.body_box;
+  std::size_t kept = 0;
+  for (const auto& point : points) {
+    const Eigen::Vector3f& p = point.p_lidar;
+    const double range = p.norm();
+    if (range < min_range_m_ || range > max_range_m_) {
+      ++result.dropped_range;
+      continue;
+    }
+    if (box && p.x() >= b[0] && p.y() >= b[1] && p.z() >= b[2] && p.x() <= b[3] &&
+        p.y() <= b[4] && p.z() <= b[5]) {
+      ++result.dropped_body;
+      continue;
+    }
+    points[kept++] = point;
+  }
+  points.resize(kept);
+  result.ok = true;
+  if (points.empty()) {
+    result.warnings.push_back("no point of " + std::to_string(result.points_in) +
+                              " is left after the range and body-box filters");
+  }
+  noteDecision(result);
+}
+
+void CloudAdapter::noteDecision(CloudResult& result) {
+  result.decision_changed = !have_decision_ || !(result.decision == last_decision_);
+  have_decision_ = true;
+  last_decision_ = result.decision;
+  if (result.decision_changed && result.decision.mode != CloudTimeDecision::Mode::kField) {
+    result.warnings.push_back(result.decision.summary());
+  }
+}
+
+}  // namespace pointwise_lio::ros1

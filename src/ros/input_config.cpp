@@ -1,0 +1,113 @@
+// InputConfig validation, the IMU range presets and the combined loader.
+#include "pointwise_lio/ros/input_config.hpp"
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "pointwise_lio/ros/params.hpp"
+
+namespace pointwise_lio::ros1 {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+constexpr double kStandardGravity = 9.80665;  // m/s^2 per g, as datasheets use it
+
+template <class T>
+void require(bool ok, const char* name, const T& value, const char* expected) {
+  if (ok) return;
+  std::ostringstream msg;
+  msg << "parameter '" << name << "' = " << value << " is invalid: expected " << expected;
+  throw core::ConfigError(msg.str());
+}
+
+bool oneOf(const std::string& value, std::initializer_list<const char*> allowed) {
+  return std::any_of(allowed.begin(), allowed.end(),
+                     [&](const char* option) { return value == option; });
+}
+
+}  // namespace
+
+void CloudInputConfig::validate() const {
+  require(!time_field.empty(), "cloud/time_field", "\"\"", "auto, none or a field name");
+  require(oneOf(time_unit, {"auto", "s", "ms", "us", "ns"}), "cloud/time_unit", time_unit,
+          "one of: auto, s, ms, us, ns");
+  require(oneOf(time_reference, {"auto", "relative", "absolute"}), "cloud/time_reference",
+          time_reference, "one of: auto, relative, absolute");
+  require(std::isfinite(scan_period_s) && scan_period_s > 0.0 && scan_period_s <= 2.0,
+          "cloud/scan_period", scan_period_s, "a value in (0, 2] s");
+  require(oneOf(lidar_kind, {"auto", "spinning", "solid_state"}), "cloud/lidar_kind", lidar_kind,
+          "one of: auto, spinning, solid_state");
+  require(body_box.empty() || body_box.size() == 6, "cloud/body_box", body_box.size(),
+          "[] (off) or 6 values [min_x, min_y, min_z, max_x, max_y, max_z]");
+  if (body_box.size() == 6) {
+    for (int i = 0; i < 3; ++i) {
+      require(std::isfinite(body_box[i]) && std::isfinite(body_box[i + 3]) &&
+                  body_box[i] < body_box[i + 3],
+              "cloud/body_box", body_box[i], "finite values with min < max on every axis");
+    }
+  }
+  require(oneOf(stamp, {"start", "end"}), "cloud/stamp", stamp, "start or end");
+}
+
+void ImuInputConfig::validate() const {
+  require(preset == "none" || findImuPreset(preset) != nullptr, "imu_input/preset", preset,
+          "one of: none, vn100, 3dm_gx5, bmi088, ouster");
+  require(R_imu_msg.size() == 9, "imu_input/R_imu_msg", R_imu_msg.size(),
+          "9 values (row-major 3x3 rotation matrix)");
+  const Eigen::Matrix3d R =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(R_imu_msg.data());
+  const double error = (R * R.transpose() - Eigen::Matrix3d::Identity()).norm();
+  require(R.allFinite() && error < 1e-3 && R.determinant() > 0.0, "imu_input/R_imu_msg", error,
+          "a proper rotation matrix (R R^T = I within 1e-3, det = +1)");
+}
+
+void InputConfig::validate() const {
+  require(!imu_topic.empty(), "imu_topic", "\"\"", "a topic name");
+  require(!lidar_topic.empty(), "lidar_topic", "\"\"", "a topic name");
+  require(oneOf(time_source, {"header", "receive"}), "time_source", time_source,
+          "header or receive");
+  require(std::isfinite(clock_mismatch_s) && clock_mismatch_s > 0.0, "clock_mismatch_s",
+          clock_mismatch_s, "a finite value > 0 s");
+  cloud.validate();
+  imu_input.validate();
+}
+
+const std::vector<ImuPreset>& imuPresets() {
+  // Per-axis full scale as the datasheets state it; docs/PARAMETERS.md gives the sources.
+  static const std::vector<ImuPreset> presets = {
+      {"vn100", 2000.0 * kDegToRad, 16.0 * kStandardGravity,
+       "VectorNav VN-100: gyro +-2000 deg/s, accel +-16 g (datasheet)"},
+      {"3dm_gx5", 300.0 * kDegToRad, 8.0 * kStandardGravity,
+       "MicroStrain 3DM-GX5 standard range: gyro +-300 deg/s, accel +-8 g (datasheet)"},
+      {"bmi088", 2000.0 * kDegToRad, 24.0 * kStandardGravity,
+       "Bosch BMI088 (Livox Avia/Horizon/HAP) largest ranges: gyro +-2000 deg/s, accel +-24 g; "
+       "the range Livox firmware configures is not documented"},
+      {"ouster", 250.0 * kDegToRad, 2.0 * kStandardGravity,
+       "Ouster built-in ICM-20948 default: gyro +-250 deg/s, accel +-2 g (not verified against "
+       "Ouster documentation; check your firmware's IMU range)"},
+  };
+  return presets;
+}
+
+const ImuPreset* findImuPreset(const std::string& name) {
+  for (const auto& preset : imuPresets()) {
+    if (preset.name == name) return &preset;
+  }
+  return nullptr;
+}
+
+void loadConfigs(ParamTree& tree, core::PipelineConfig& pipeline, InputConfig& input) {
+  loadParams(tree, pipeline);
+  loadParams(tree, input);
+  input.validate();
+  if (const ImuPreset* preset = findImuPreset(input.imu_input.preset)) {
+    if (!tree.has("imu/gyro_range")) pipeline.imu.gyro_range_rad_s = preset->gyro_range_rad_s;
+    if (!tree.has("imu/accel_range")) pipeline.imu.accel_range_m_s2 = preset->accel_range_m_s2;
+  }
+  pipeline.validate();
+}
+
+}  // namespace pointwise_lio::ros1

@@ -1,0 +1,250 @@
+// OfflineRunner: bag -> adapters -> core::Pipeline -> trajectory.tum, map.pcd, stats.json.
+#include "pointwise_lio/ros/offline_runner.hpp"
+
+#include <ros/serialization.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/Imu.h>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <iostream>
+#include <map>
+#include <set>
+
+#include "pointwise_lio/core/pipeline.hpp"
+#include "pointwise_lio/ros/cloud_adapter.hpp"
+#include "pointwise_lio/ros/file_io.hpp"
+#include "pointwise_lio/ros/imu_adapter.hpp"
+#include "pointwise_lio/ros/input_config.hpp"
+#include "pointwise_lio/ros/node_config.hpp"
+#include "pointwise_lio/ros/params.hpp"
+
+namespace pointwise_lio::ros1 {
+
+struct OfflineRunner::Impl {
+  RunnerOptions options;
+  ParamTree tree;
+  core::PipelineConfig pipeline_config;
+  InputConfig input;
+  NodeConfig node;  // loaded so that a node YAML's node/ keys are known; unused here
+
+  // Run state.
+  RunnerStats stats;
+  std::string tum;
+  std::vector<double> scan_cpu_ms;
+  std::set<std::string> seen_warnings;
+  std::map<std::string, std::string> bag_topics;  // topic -> datatype
+
+  void note(const std::string& warning);
+  void checkTopics(rosbag::Bag& bag);
+  void collect(const core::ProcessOutput& out);
+  void onImu(const rosbag::MessageInstance& m, ImuAdapter& imu, ClockChecker& clock,
+             core::Pipeline& pipeline);
+  void onCloud(const rosbag::MessageInstance& m, CloudAdapter& cloud, ClockChecker& clock,
+               core::Pipeline& pipeline);
+  void finish(core::Pipeline& pipeline, double wall_s, double cpu_s);
+};
+
+namespace {
+
+double cpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec +
+         1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+double peakRssMb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0;  // Linux: KiB
+}
+
+double percentile(std::vector<double> values, double q) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const double index = q * static_cast<double>(values.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(index));
+  const std::size_t hi = std::min(values.size() - 1, lo + 1);
+  return values[lo] + (index - lo) * (values[hi] - values[lo]);
+}
+
+std::string topicList(const std::map<std::string, std::string>& topics) {
+  std::string text;
+  for (const auto& [topic, type] : topics) text += "\n  " + topic + " [" + type + "]";
+  return text.empty() ? " (none)" : text;
+}
+
+}  // namespace
+
+OfflineRunner::OfflineRunner(RunnerOptions options) : impl_(new Impl) {
+  impl_->options = std::move(options);
+  try {
+    for (const auto& file : impl_->options.config_files) impl_->tree.mergeYamlFile(file);
+    for (const auto& assignment : impl_->options.overrides) impl_->tree.set(assignment);
+    loadConfigs(impl_->tree, impl_->pipeline_config, impl_->input);
+    loadParams(impl_->tree, impl_->node, "node/");
+    impl_->tree.requireNoUnknownKeys();
+    // Bag topics are absolute; a node-relative name ("points") means the root namespace here.
+    for (std::string* topic : {&impl_->input.imu_topic, &impl_->input.lidar_topic}) {
+      if (topic->front() != '/') topic->insert(topic->begin(), '/');
+    }
+  } catch (...) {
+    delete impl_;
+    throw;
+  }
+}
+
+OfflineRunner::~OfflineRunner() { delete impl_; }
+
+std::string OfflineRunner::parameterListing() const {
+  std::vector<ParamEntry> entries = listParams(impl_->pipeline_config);
+  const std::vector<ParamEntry> input = listParams(impl_->input);
+  entries.insert(entries.end(), input.begin(), input.end());
+  return formatParams(entries, &impl_->tree);
+}
+
+void OfflineRunner::Impl::note(const std::string& warning) {
+  if (seen_warnings.insert(warning).second && seen_warnings.size() <= 20) {
+    stats.warnings.push_back(warning);
+    if (!options.quiet) std::cerr << "warning: " << warning << "\n";
+  }
+}
+
+void OfflineRunner::Impl::checkTopics(rosbag::Bag& bag) {
+  rosbag::View all(bag);
+  for (const rosbag::ConnectionInfo* c : all.getConnections()) bag_topics[c->topic] = c->datatype;
+  auto require = [&](const std::string& param, const std::string& topic, bool (*ok)(const std::string&),
+                     const char* expected) {
+    const auto it = bag_topics.find(topic);
+    if (it != bag_topics.end() && ok(it->second)) return;
+    std::string suggestion;
+    for (const auto& [name, type] : bag_topics) {
+      if (ok(type)) suggestion = " (e.g. --set " + param + "=" + name + ")";
+    }
+    const std::string what = it == bag_topics.end() ? "is not in the bag"
+                                                    : "carries " + it->second + ", not " + expected;
+    throw std::runtime_error(param + " '" + topic + "' " + what + "; set " + param + suggestion +
+                             ". Topics in " + options.bag_path + ":" + topicList(bag_topics));
+  };
+  require("imu_topic", input.imu_topic,
+          [](const std::string& type) { return type == "sensor_msgs/Imu"; }, "sensor_msgs/Imu");
+  require("lidar_topic", input.lidar_topic, &CloudAdapter::isSupportedDatatype,
+          "sensor_msgs/PointCloud2 or a Livox CustomMsg");
+}
+
+void OfflineRunner::Impl::collect(const core::ProcessOutput& out) {
+  for (const auto& odometry : out.odometry) tum += tumLine(odometry);
+  stats.odometry += out.odometry.size();
+  for (const auto& scan : out.scans) {
+    scan_cpu_ms.push_back(scan.cpu_ms);
+    stats.points_fused += scan.points_fused;
+    stats.saturated_gyro_channels += scan.saturated_gyro_channels;
+    stats.saturated_accel_channels += scan.saturated_accel_channels;
+  }
+}
+
+void OfflineRunner::Impl::onImu(const rosbag::MessageInstance& m, ImuAdapter& imu,
+                                ClockChecker& clock, core::Pipeline& pipeline) {
+  const auto msg = m.instantiate<sensor_msgs::Imu>();
+  if (!msg) return;
+  const double override_s =
+      input.time_source == "receive" ? m.getTime().toSec() : std::nan("");
+  const ImuResult result = imu.convert(*msg, override_s);
+  if (!result.ok) {
+    ++stats.imu_refused;
+    note("IMU sample refused: " + result.error);
+    return;
+  }
+  clock.addImuStamp(result.sample.t);
+  pipeline.addImu(result.sample);
+  ++stats.imu_samples;
+}
+
+void OfflineRunner::Impl::onCloud(const rosbag::MessageInstance& m, CloudAdapter& cloud,
+                                  ClockChecker& clock, core::Pipeline& pipeline) {
+  const double override_s =
+      input.time_source == "receive" ? m.getTime().toSec() : std::nan("");
+  CloudResult result;
+  if (CloudAdapter::isLivoxDatatype(m.getDataType())) {
+    std::vector<std::uint8_t> bytes(m.size());
+    ros::serialization::OStream stream(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
+    m.write(stream);
+    result = cloud.convertLivox(bytes.data(), bytes.size(), m.getDataType(), override_s);
+  } else if (const auto msg = m.instantiate<sensor_msgs::PointCloud2>()) {
+    result = cloud.convert(*msg, override_s);
+  }
+  for (const auto& warning : result.warnings) note(warning);
+  if (!result.ok) {
+    ++stats.scans_refused;
+    note("scan refused: " + result.error);
+    return;
+  }
+  if (result.decision_changed) stats.cloud_decision = result.decision.summary();
+  const ClockCheck check = clock.addCloudStamp(result.scan.stamp);
+  if (check.mismatch && stats.clock_message.empty()) {
+    stats.clock_message = check.message;
+    if (!options.quiet) std::cerr << "error: " << check.message << "\n";
+  }
+  ++stats.scans;
+  stats.points += result.scan.points.size();
+  pipeline.addScan(result.scan);
+}
+
+void OfflineRunner::Impl::finish(core::Pipeline& pipeline, double wall_s, double cpu_s) {
+  stats.wall_seconds = wall_s;
+  stats.cpu_seconds = cpu_s;
+  stats.real_time_factor = wall_s > 0.0 ? stats.duration_s / wall_s : 0.0;
+  stats.scan_cpu_ms_p50 = percentile(scan_cpu_ms, 0.5);
+  stats.scan_cpu_ms_p95 = percentile(scan_cpu_ms, 0.95);
+  stats.scan_cpu_ms_max = percentile(scan_cpu_ms, 1.0);
+  stats.peak_rss_mb = peakRssMb();
+  stats.map_points = pipeline.mapSize();
+  stats.init_status = pipeline.initStatus().message;
+  const std::string& dir = options.output_dir;
+  makeDirectories(dir);
+  writeTextFile(dir + "/trajectory.tum", tum);
+  writePcd(dir + "/map.pcd", pipeline.mapPoints());
+  writeTextFile(dir + "/stats.json", statsToJson(stats));
+}
+
+RunnerStats OfflineRunner::run() {
+  Impl& s = *impl_;
+  s.stats = RunnerStats{};
+  s.tum.clear();
+  s.scan_cpu_ms.clear();
+  rosbag::Bag bag;
+  try {
+    bag.open(s.options.bag_path, rosbag::bagmode::Read);
+  } catch (const rosbag::BagException& e) {
+    throw std::runtime_error("cannot open bag '" + s.options.bag_path + "': " + e.what());
+  }
+  s.checkTopics(bag);
+  const auto wall_start = std::chrono::steady_clock::now();
+  const double cpu_start = cpuSeconds();
+  core::Pipeline pipeline(s.pipeline_config);
+  CloudAdapter cloud(s.input.cloud, s.pipeline_config.lidar.min_range_m,
+                     s.pipeline_config.lidar.max_range_m);
+  ImuAdapter imu(s.input.imu_input);
+  ClockChecker clock(s.input.clock_mismatch_s, s.input.imu_topic, s.input.lidar_topic);
+  rosbag::View view(bag, rosbag::TopicQuery({s.input.imu_topic, s.input.lidar_topic}));
+  s.stats.duration_s = (view.getEndTime() - view.getBeginTime()).toSec();
+  for (const rosbag::MessageInstance& m : view) {
+    if (m.getTopic() == s.input.imu_topic) {
+      s.onImu(m, imu, clock, pipeline);
+    } else {
+      s.onCloud(m, cloud, clock, pipeline);
+    }
+    s.collect(pipeline.process());
+  }
+  s.collect(pipeline.flush());
+  const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - wall_start;
+  s.finish(pipeline, wall.count(), cpuSeconds() - cpu_start);
+  return s.stats;
+}
+
+}  // namespace pointwise_lio::ros1

@@ -1,0 +1,161 @@
+// run_bag command line, stats.json and the terminal summary.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "pointwise_lio/core/config.hpp"
+#include "pointwise_lio/ros/offline_runner.hpp"
+#include "pointwise_lio/ros/params.hpp"
+
+namespace pointwise_lio::ros1 {
+namespace {
+
+std::string jsonString(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char code[8];
+          std::snprintf(code, sizeof(code), "\\u%04x", c);
+          out += code;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+std::string number(double value) {
+  if (!std::isfinite(value)) return "null";
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.6g", value);
+  return text;
+}
+
+}  // namespace
+
+std::string runnerUsage() {
+  return "usage: run_bag --bag FILE --config A.yaml [--config B.yaml ...] --output DIR\n"
+         "               [--set name=value ...] [--quiet]\n"
+         "  Runs pointwise_lio on a bag as fast as the CPU allows (no ROS master) and writes\n"
+         "  DIR/trajectory.tum (IMU frame in the world frame), DIR/map.pcd, DIR/stats.json.\n"
+         "  Config files merge in order (later wins); --set overrides any parameter, e.g.\n"
+         "  --set imu/gyro_range=20 --set lidar/extrinsic_translation=[0,0,0.1]\n";
+}
+
+RunnerOptions parseRunnerArgs(int argc, const char* const* argv) {
+  RunnerOptions options;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value\n" + runnerUsage());
+      return argv[++i];
+    };
+    if (arg == "--bag") {
+      options.bag_path = value();
+    } else if (arg == "--config") {
+      options.config_files.push_back(value());
+    } else if (arg == "--output") {
+      options.output_dir = value();
+    } else if (arg == "--set") {
+      options.overrides.push_back(value());
+    } else if (arg == "--quiet") {
+      options.quiet = true;
+    } else if (arg == "-h" || arg == "--help") {
+      throw std::invalid_argument(runnerUsage());
+    } else {
+      throw std::invalid_argument("unknown argument '" + arg + "'\n" + runnerUsage());
+    }
+  }
+  if (options.bag_path.empty()) throw std::invalid_argument("--bag is required\n" + runnerUsage());
+  if (options.output_dir.empty()) {
+    throw std::invalid_argument("--output is required\n" + runnerUsage());
+  }
+  return options;
+}
+
+std::string statsToJson(const RunnerStats& s) {
+  std::ostringstream out;
+  out << "{\n"
+      << "  \"scans\": " << s.scans << ",\n"
+      << "  \"scans_refused\": " << s.scans_refused << ",\n"
+      << "  \"points\": " << s.points << ",\n"
+      << "  \"points_fused\": " << s.points_fused << ",\n"
+      << "  \"imu_samples\": " << s.imu_samples << ",\n"
+      << "  \"imu_refused\": " << s.imu_refused << ",\n"
+      << "  \"odometry\": " << s.odometry << ",\n"
+      << "  \"saturated_gyro_channels\": " << s.saturated_gyro_channels << ",\n"
+      << "  \"saturated_accel_channels\": " << s.saturated_accel_channels << ",\n"
+      << "  \"cpu_seconds\": " << number(s.cpu_seconds) << ",\n"
+      << "  \"wall_seconds\": " << number(s.wall_seconds) << ",\n"
+      << "  \"duration_s\": " << number(s.duration_s) << ",\n"
+      << "  \"real_time_factor\": " << number(s.real_time_factor) << ",\n"
+      << "  \"scan_cpu_ms\": {\"p50\": " << number(s.scan_cpu_ms_p50)
+      << ", \"p95\": " << number(s.scan_cpu_ms_p95) << ", \"max\": " << number(s.scan_cpu_ms_max)
+      << "},\n"
+      << "  \"peak_rss_mb\": " << number(s.peak_rss_mb) << ",\n"
+      << "  \"map_points\": " << s.map_points << ",\n"
+      << "  \"init_status\": " << jsonString(s.init_status) << ",\n"
+      << "  \"cloud_decision\": " << jsonString(s.cloud_decision) << ",\n"
+      << "  \"clock_message\": " << jsonString(s.clock_message) << ",\n"
+      << "  \"warnings\": [";
+  for (std::size_t i = 0; i < s.warnings.size(); ++i) {
+    out << (i ? ", " : "") << jsonString(s.warnings[i]);
+  }
+  out << "]\n}\n";
+  return out.str();
+}
+
+std::string statsSummary(const RunnerStats& s, const std::string& output_dir) {
+  char text[1024];
+  std::snprintf(text, sizeof(text),
+                "run_bag: %zu scans (%zu refused), %zu points (%zu fused), %zu IMU samples "
+                "(%zu refused) over %.2f s of data in %.2f s wall (%.1fx real time), %.2f s CPU; "
+                "per-scan CPU p50 %.1f ms, p95 %.1f ms, max %.1f ms; peak RSS %.0f MB; "
+                "%zu poses, %zu map points; saturated channel-samples: gyro %zu, accel %zu. "
+                "Init: %s.",
+                s.scans, s.scans_refused, s.points, s.points_fused, s.imu_samples, s.imu_refused,
+                s.duration_s, s.wall_seconds, s.real_time_factor, s.cpu_seconds,
+                s.scan_cpu_ms_p50, s.scan_cpu_ms_p95, s.scan_cpu_ms_max, s.peak_rss_mb,
+                s.odometry, s.map_points, s.saturated_gyro_channels, s.saturated_accel_channels,
+                s.init_status.c_str());
+  std::string summary = text;
+  if (!s.cloud_decision.empty()) summary += " Point times: " + s.cloud_decision + ".";
+  if (!s.clock_message.empty()) summary += " " + s.clock_message;
+  return summary + "\nOutputs: " + output_dir + "/{trajectory.tum,map.pcd,stats.json}\n";
+}
+
+int runBagMain(int argc, const char* const* argv) {
+  RunnerOptions options;
+  try {
+    options = parseRunnerArgs(argc, argv);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << e.what();
+    return 2;
+  }
+  try {
+    OfflineRunner runner(options);
+    if (!options.quiet) std::cout << "resolved parameters:\n" << runner.parameterListing();
+    const RunnerStats stats = runner.run();
+    std::cout << statsSummary(stats, options.output_dir);
+    return 0;
+  } catch (const ParamError& e) {
+    std::cerr << "run_bag: configuration error: " << e.what() << "\n";
+    return 2;
+  } catch (const core::ConfigError& e) {
+    std::cerr << "run_bag: configuration error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "run_bag: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace pointwise_lio::ros1
