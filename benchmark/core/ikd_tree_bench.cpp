@@ -1,11 +1,12 @@
 // Throughput of the incremental k-d tree (IkdTree) for the LIO map workload, against brute force
 // and against rebuilding a static nanoflann tree every scan. Prints figures; no thresholds.
 //
-//   bench_ikd_tree_bench [scans=300] [points_per_scan=4000]
+//   bench_ikd_tree_bench [scans=300] [points_per_scan=4000] [voxel_m=0.5] [balance_alpha=0.7]
+//                        [delete_alpha=0.5] [min_rebuild_size=32]
 //
 // Scene: ground plane, two walls and a ceiling-free street, scanned by a sensor that moves 1 m per
-// scan along x (a 10 Hz, 10 m/s drive); the map is voxel-thinned at 0.5 m and windowed to a
-// 100 m cube around the sensor, as the pipeline does.
+// scan along x (a 10 Hz, 10 m/s drive); the map is voxel-thinned (0.5 m by default) and windowed
+// to a 200 m cube around the sensor, as the pipeline does.
 #include <nanoflann.hpp>
 
 #include <algorithm>
@@ -84,11 +85,16 @@ int main(int argc, char** argv) {
   const float max_d = 1.5f;  // FilterConfig::max_neighbor_distance_m
   std::mt19937 rng(7);
   IkdTreeConfig config;
-  config.voxel_size_m = 0.5;
+  config.voxel_size_m = argc > 3 ? std::atof(argv[3]) : 0.5;
+  if (argc > 4) config.balance_alpha = std::atof(argv[4]);
+  if (argc > 5) config.delete_alpha = std::atof(argv[5]);
+  if (argc > 6) config.min_rebuild_size = std::strtoul(argv[6], nullptr, 10);
+  config.validate();
   IkdTree tree(config);
   Timer insert_t, window_t, search_t, nano_build_t, nano_search_t;
   std::size_t inserted = 0, offered = 0, removed = 0, queries = 0, nano_queries = 0;
-  std::size_t max_nodes = 0;
+  std::size_t max_nodes = 0, window_moves = 0;
+  Box3 window;
   std::vector<Neighbor> out;
   std::vector<std::uint32_t> idx(k);
   std::vector<float> dist(k);
@@ -106,12 +112,16 @@ int main(int argc, char** argv) {
     inserted += tree.insert(scan);
     insert_t.end();
     offered += scan.size();
-    Box3 window;
-    window.min = Eigen::Vector3f(x - 50.0f, -50.0f, -50.0f);
-    window.max = Eigen::Vector3f(x + 50.0f, 50.0f, 50.0f);
-    window_t.begin();
-    removed += tree.deleteOutside(window);
-    window_t.end();
+    // Local-map window as the pipeline moves it (MapConfig defaults): a 200 m cube re-centred on
+    // the sensor when the sensor comes within 20 m of a face.
+    if (s == 0 || x + 20.0f > window.max.x()) {
+      window.min = Eigen::Vector3f(x - 100.0f, -100.0f, -100.0f);
+      window.max = Eigen::Vector3f(x + 100.0f, 100.0f, 100.0f);
+      window_t.begin();
+      removed += tree.deleteOutside(window);
+      window_t.end();
+      ++window_moves;
+    }
     max_nodes = std::max(max_nodes, tree.nodeCount());
     // Baseline: a static nanoflann tree rebuilt over the same live map every 10th scan (the map
     // copy is not timed, which favours nanoflann), searched with the same queries.
@@ -128,17 +138,19 @@ int main(int argc, char** argv) {
     }
   }
   const double nano_builds = scans / 10;
-  std::printf("workload: %d scans x %zu points, voxel %.2f m, window 100 m, k=%d, bound %.1f m\n",
+  std::printf("workload: %d scans x %zu points, voxel %.2f m, window 200 m, k=%d, bound %.1f m\n",
               scans, per_scan, config.voxel_size_m, k, max_d);
+  std::printf("tree: balance_alpha %.2f, delete_alpha %.2f, min_rebuild_size %zu\n",
+              config.balance_alpha, config.delete_alpha, config.min_rebuild_size);
   std::printf("map: %zu live points, %zu nodes (max %zu), %zu partial rebuilds\n", tree.size(),
               tree.nodeCount(), max_nodes, tree.rebuildCount());
   std::printf("ikd insert (thinned):  %8.3f ms/scan  %6.2f Mpts/s offered, %zu kept\n",
               1e3 * insert_t.total / scans, 1e-6 * offered / insert_t.total, inserted);
-  std::printf("ikd window delete:     %8.3f ms/scan  %zu points removed\n",
-              1e3 * window_t.total / scans, removed);
+  std::printf("ikd window delete:     %8.3f ms/move  %zu moves, %zu points removed\n",
+              1e3 * window_t.total / window_moves, window_moves, removed);
   std::printf("ikd knn:               %8.3f us/query %6.2f Mq/s\n", 1e6 * search_t.total / queries,
               1e-6 * queries / search_t.total);
-  std::printf("ikd incremental total: %8.3f ms/scan (insert + window)\n",
+  std::printf("ikd incremental total: %8.3f ms/scan (insert + window moves)\n",
               1e3 * (insert_t.total + window_t.total) / scans);
   std::printf("nanoflann rebuild:     %8.3f ms/scan (static tree over the live map)\n",
               1e3 * nano_build_t.total / nano_builds);
@@ -183,7 +195,7 @@ int main(int argc, char** argv) {
   // Box delete throughput on a fresh copy of the map: 1000 random 4 m boxes.
   IkdTree boxes(config);
   boxes.build(map);
-  std::uniform_real_distribution<float> ux(scans - 50.0f, scans + 50.0f), uy(-14.0f, 14.0f);
+  std::uniform_real_distribution<float> ux(scans - 100.0f, scans + 20.0f), uy(-14.0f, 14.0f);
   std::size_t box_deleted = 0;
   Timer box_t;
   box_t.begin();

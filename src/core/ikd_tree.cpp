@@ -301,15 +301,23 @@ struct IkdTree::Impl {
       return Eigen::Vector3f((q / v).array().floor()) == key;
     };
     const float new_d2 = (p - centre).squaredNorm();
-    bool occupied = false;
-    bool keep_old = false;
+    int occupants = 0;
+    float best_d2 = kInf;
+    Eigen::Vector3f best = p;
     visitBox(root, voxel, [&](const Eigen::Vector3f& q) {
       if (!same_voxel(q)) return;
-      occupied = true;
-      keep_old = keep_old || (q - centre).squaredNorm() <= new_d2;
+      ++occupants;
+      const float d2 = (q - centre).squaredNorm();
+      if (d2 < best_d2) {
+        best_d2 = d2;
+        best = q;
+      }
     });
-    if (keep_old) return false;
-    if (occupied) {
+    if (best_d2 <= new_d2) return false;
+    // The usual case: one worse point in the voxel. Moving it in place keeps the tree's shape
+    // (searches prune on the live boxes, which are updated on the way up).
+    if (occupants == 1 && movePoint(root, best, p)) return true;
+    if (occupants > 0) {  // several points (from build(), which does not thin): drop them all
       const auto classify = [&](const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
         const bool apart = (hi.array() < voxel.min.array()).any() ||
                            (lo.array() > voxel.max.array()).any();
@@ -319,6 +327,21 @@ struct IkdTree::Impl {
       root = erase(root, classify, same_voxel, removed);
     }
     insertPoint(p);
+    return true;
+  }
+
+  // Replaces the live point `from` by `to` and refreshes the boxes on the path; false if absent.
+  bool movePoint(std::int32_t i, const Eigen::Vector3f& from, const Eigen::Vector3f& to) {
+    if (live(i) == 0) return false;
+    Node& n = nodes[i];
+    if ((from.array() < n.box_min.array()).any() || (from.array() > n.box_max.array()).any())
+      return false;
+    if (!n.point_deleted && n.point == from) {
+      n.point = to;
+    } else if (!movePoint(n.left, from, to) && !movePoint(n.right, from, to)) {
+      return false;
+    }
+    pullUp(i);
     return true;
   }
 
