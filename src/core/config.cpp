@@ -84,6 +84,10 @@ void FilterConfig::validate() const {
   requirePositive("filter/max_neighbor_distance", max_neighbor_distance_m);
   requirePositive("filter/plane_threshold", plane_threshold_m);
   requirePositive("filter/max_residual", max_residual_m);
+  require(residual_gate_sigma >= 1.0, "filter/residual_gate_sigma", residual_gate_sigma,
+          "a value >= 1");
+  require(!estimate_extrinsic, "filter/estimate_extrinsic", estimate_extrinsic,
+          "false (online extrinsic estimation is not implemented yet)");
 }
 
 void MapConfig::validate() const {
@@ -109,6 +113,8 @@ void PipelineConfig::validate() const {
   init.validate();
   require(odometry_every_n_points >= 0, "odometry_every_n_points", odometry_every_n_points,
           "an integer >= 0");
+  require(max_lidar_wait_s > 0.0 && max_lidar_wait_s <= 5.0, "max_lidar_wait", max_lidar_wait_s,
+          "a value in (0, 5] s");
 }
 
 }  // namespace pointwise_lio::core

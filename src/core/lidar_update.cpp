@@ -22,10 +22,14 @@ bool fitPlane(const std::vector<Neighbor>& neighbors, std::size_t min_points, do
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
   eig.computeDirect(scatter);
   const Eigen::Vector3d lambda = eig.eigenvalues();  // ascending
-  // Collinear neighbours span no plane: the middle axis must carry real spread.
-  if (!(lambda[1] > 1e-6 * n) || !(lambda[1] > 4.0 * lambda[0])) return false;
+  // Nearly collinear neighbours (one scan ring) leave the normal's roll about the line
+  // undetermined: the spread along the second axis must be well above both the spread off the
+  // plane and the planarity threshold.
+  const double second_axis_std = std::sqrt(std::max(0.0, lambda[1]) / static_cast<double>(n));
+  if (!(second_axis_std > 0.5 * threshold_m) || !(lambda[1] > 9.0 * lambda[0])) return false;
   plane.normal = eig.eigenvectors().col(0).normalized();
   plane.d = -plane.normal.dot(centroid);
+  plane.rms = std::sqrt(std::max(0.0, lambda[0]) / static_cast<double>(n));
   for (const Neighbor& nb : neighbors) {
     if (std::abs(plane.normal.dot(nb.point.cast<double>()) + plane.d) > threshold_m) return false;
   }
@@ -61,7 +65,12 @@ PointOutcome fusePoint(PointwiseEkf& filter, const IkdTree& map, const Extrinsic
   }
   const PointResidual res = pointToPlane(filter.state(), extrinsic, p_lidar, plane);
   if (std::abs(res.residual) > config.max_residual_m) return PointOutcome::kRejected;
-  filter.updatePoseScalar(res.h, res.residual, config.point_noise_m * config.point_noise_m);
+  const double variance = config.point_noise_m * config.point_noise_m + plane.rms * plane.rms;
+  const double gate = config.residual_gate_sigma;
+  if (res.residual * res.residual > gate * gate * filter.poseInnovationVariance(res.h, variance)) {
+    return PointOutcome::kRejected;
+  }
+  filter.updatePoseScalar(res.h, res.residual, variance);
   p_world = pointToWorld(filter.state(), extrinsic, p_lidar);
   return PointOutcome::kFused;
 }

@@ -84,12 +84,14 @@ struct LidarConfig {
 };
 
 struct FilterConfig {
-  double omega_process_noise = 50.0;  ///< angular acceleration std, rad/s^2/sqrt(Hz)
-  double acc_process_noise = 50.0;    ///< jerk std, m/s^3/sqrt(Hz)
+  double omega_process_noise = 10.0;  ///< angular acceleration std, rad/s^2/sqrt(Hz)
+  double acc_process_noise = 10.0;    ///< jerk std, m/s^3/sqrt(Hz)
   int knn = 5;                        ///< neighbours for the plane fit
   double max_neighbor_distance_m = 1.5;
   double plane_threshold_m = 0.1;     ///< max point-to-fitted-plane distance of the neighbours
-  double max_residual_m = 1.0;        ///< points with a larger residual are rejected
+  double max_residual_m = 0.5;        ///< points with a larger residual are rejected
+  /// Points whose residual exceeds this many innovation standard deviations are rejected.
+  double residual_gate_sigma = 4.0;
   bool estimate_extrinsic = false;
 
   template <class V>
@@ -100,6 +102,7 @@ struct FilterConfig {
     v("max_neighbor_distance", max_neighbor_distance_m, "m", "farthest neighbour used");
     v("plane_threshold", plane_threshold_m, "m", "planarity: max neighbour distance to plane");
     v("max_residual", max_residual_m, "m", "larger point-to-plane residuals are rejected");
+    v("residual_gate_sigma", residual_gate_sigma, "", "reject residuals beyond this many sigma");
     v("estimate_extrinsic", estimate_extrinsic, "", "estimate T_imu_lidar online");
   }
   void validate() const;
@@ -144,6 +147,9 @@ struct PipelineConfig {
   /// Emit odometry after every IMU sample (always) and additionally every n fused points
   /// (0 = IMU rate only).
   int odometry_every_n_points = 0;
+  /// IMU data is held back until LiDAR data covers the same time, at most this long; beyond it
+  /// the filter runs on the IMU alone (a LiDAR gap) and later points older than that are late.
+  double max_lidar_wait_s = 0.5;
 
   template <class V>
   void visit(V& v) {
@@ -154,6 +160,7 @@ struct PipelineConfig {
     v.section("init", init);
     v("odometry_every_n_points", odometry_every_n_points, "",
       "also publish odometry every n fused points (0: IMU rate)");
+    v("max_lidar_wait", max_lidar_wait_s, "s", "longest wait for LiDAR data before running on IMU");
   }
   void validate() const;
 };

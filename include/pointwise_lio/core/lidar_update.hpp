@@ -14,11 +14,12 @@ namespace pointwise_lio::core {
 struct Plane {
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
   double d = 0.0;
+  double rms = 0.0;  ///< rms distance of the neighbours to the plane (m)
 };
 
 /// Least-squares plane of the neighbours (centroid + smallest principal axis). Fails (returns
 /// false) with fewer than `min_points`, when any neighbour is farther than `threshold_m` from
-/// the plane, or when the neighbours are (nearly) collinear.
+/// the plane, or when the neighbours are (nearly) collinear (second-axis std <= threshold / 2).
 bool fitPlane(const std::vector<Neighbor>& neighbors, std::size_t min_points, double threshold_m,
               Plane& plane);
 
@@ -44,14 +45,15 @@ struct PointUpdateConfig {
   int knn = 5;
   double max_neighbor_distance_m = 1.5;
   double plane_threshold_m = 0.1;
-  double max_residual_m = 1.0;
+  double max_residual_m = 0.5;
+  double residual_gate_sigma = 4.0;  ///< reject r^2 > gate^2 * innovation variance
   double point_noise_m = 0.02;
 };
 
 enum class PointOutcome { kFused, kRejected, kNoPlane };
 
-/// Matches one point against the map and, when a valid plane is found and the residual is
-/// small enough, fuses it. `p_world` returns the point in the world with the (updated) pose.
+/// Matches one point against the map and, when a valid plane is found and the residual passes
+/// the absolute and the innovation gate, fuses it with variance point_noise^2 + plane rms^2. `p_world` returns the point in the world with the (updated) pose.
 PointOutcome fusePoint(PointwiseEkf& filter, const IkdTree& map, const Extrinsic& extrinsic,
                        const PointUpdateConfig& config, const Eigen::Vector3d& p_lidar,
                        std::vector<Neighbor>& scratch, Eigen::Vector3d& p_world);

@@ -40,6 +40,8 @@ struct ScanReport {
   std::size_t points_fused = 0;  ///< produced a point-to-plane update
   std::size_t points_rejected = 0;  ///< residual too large
   std::size_t points_mapped_only = 0;  ///< no valid plane: mapped with the predicted pose
+  std::size_t points_before_init = 0;  ///< skipped: older than the end of initialisation
+  std::size_t points_late = 0;   ///< dropped: older than data already fused
   std::size_t imu_samples = 0;   ///< IMU samples fused during the scan
   std::size_t saturated_gyro_channels = 0;   ///< channel-samples left out
   std::size_t saturated_accel_channels = 0;

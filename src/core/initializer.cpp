@@ -1,0 +1,155 @@
+#include "pointwise_lio/core/initializer.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <sstream>
+
+namespace pointwise_lio::core {
+namespace {
+
+struct WindowStats {
+  Eigen::Vector3d gyro_mean = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_mean = Eigen::Vector3d::Zero();
+  double gyro_std = 0.0;   ///< rms over axes of the per-axis std
+  double accel_std = 0.0;  ///< same, raw accel unit
+};
+
+WindowStats windowStats(const std::vector<ImuSample>& window) {
+  WindowStats s;
+  const double n = static_cast<double>(window.size());
+  for (const ImuSample& m : window) {
+    s.gyro_mean += m.gyro_imu / n;
+    s.accel_mean += m.accel_imu / n;
+  }
+  for (const ImuSample& m : window) {
+    s.gyro_std += (m.gyro_imu - s.gyro_mean).squaredNorm() / n;
+    s.accel_std += (m.accel_imu - s.accel_mean).squaredNorm() / n;
+  }
+  s.gyro_std = std::sqrt(s.gyro_std / 3.0);
+  s.accel_std = std::sqrt(s.accel_std / 3.0);
+  return s;
+}
+
+std::string fmt(double value) {
+  std::ostringstream o;
+  o.precision(4);
+  o << value;
+  return o.str();
+}
+
+}  // namespace
+
+bool detectAccelUnit(double mean_norm, double gravity_m_s2, std::string& unit, double& scale) {
+  // Bands of +-40 %: wide enough for a moving start, far apart (1 g vs 9.81).
+  if (mean_norm > 0.6 && mean_norm < 1.4) {
+    unit = "g";
+    scale = gravity_m_s2;
+    return true;
+  }
+  if (mean_norm > 0.6 * gravity_m_s2 && mean_norm < 1.4 * gravity_m_s2) {
+    unit = "m/s^2";
+    scale = 1.0;
+    return true;
+  }
+  return false;
+}
+
+Eigen::Matrix3d gravityAlignedRotation(const Eigen::Vector3d& f_imu) {
+  const Eigen::Matrix3d R =
+      Eigen::Quaterniond::FromTwoVectors(f_imu.normalized(), Eigen::Vector3d::UnitZ())
+          .toRotationMatrix();
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  return Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R;
+}
+
+Initializer::Initializer(const ImuConfig& imu, const InitConfig& init) : imu_(imu), init_(init) {
+  reset();
+}
+
+void Initializer::reset() {
+  window_.clear();
+  status_ = InitStatus{};
+  status_.message = "waiting for IMU data";
+}
+
+bool Initializer::addSample(const ImuSample& raw) {
+  if (initialized()) return true;
+  window_.push_back(raw);
+  if (status_.state == InitState::kWaitingForImu) status_.state = InitState::kCollecting;
+  const double span = window_.back().t - window_.front().t;
+  if (span < init_.static_duration_s || window_.size() < 10) {
+    if (status_.state != InitState::kFailed) {
+      status_.message = "collecting IMU samples for initialisation (" + fmt(span) + " of " +
+                        fmt(init_.static_duration_s) + " s)";
+    }
+    return false;
+  }
+  tryInitialize();
+  return initialized();
+}
+
+void Initializer::fail(const std::string& why) {
+  status_.state = InitState::kFailed;
+  status_.message = why + "; retrying with the next samples";
+  window_.clear();
+}
+
+void Initializer::tryInitialize() {
+  const WindowStats s = windowStats(window_);
+  std::string unit = imu_.accel_unit;
+  double scale = (unit == "g") ? imu_.gravity_m_s2 : 1.0;
+  const double norm = s.accel_mean.norm();
+  if (unit == "auto" && !detectAccelUnit(norm, imu_.gravity_m_s2, unit, scale)) {
+    return fail("accelerometer unit undetectable: mean norm " + fmt(norm) +
+                " fits neither 1 g nor " + fmt(imu_.gravity_m_s2) + " m/s^2");
+  }
+  const double f_norm = norm * scale;
+  if (std::abs(f_norm - imu_.gravity_m_s2) > 0.4 * imu_.gravity_m_s2) {
+    return fail("mean specific force " + fmt(f_norm) + " m/s^2 with imu/accel_unit=" + unit +
+                " is far from gravity " + fmt(imu_.gravity_m_s2) + ": wrong unit?");
+  }
+  const bool is_static = s.gyro_std <= init_.max_static_gyro_std &&
+                         s.accel_std * scale <= init_.max_static_accel_std;
+  if (!is_static && !init_.allow_moving_start) {
+    return fail("start is not static (gyro std " + fmt(s.gyro_std) + " rad/s, accel std " +
+                fmt(s.accel_std * scale) + " m/s^2) and init/allow_moving_start is false");
+  }
+  const ImuSample& last = window_.back();
+  state_ = State{};
+  state_.gravity_world = Eigen::Vector3d(0.0, 0.0, -imu_.gravity_m_s2);
+  Eigen::Matrix<double, kStateDim, 1> sigma;
+  auto set = [&sigma](int block, double std_dev) { sigma.segment<3>(block).setConstant(std_dev); };
+  const double n = static_cast<double>(window_.size());
+  if (is_static) {
+    state_.R_world_imu = gravityAlignedRotation(s.accel_mean);
+    state_.bg = s.gyro_mean;
+    state_.acc_imu = s.accel_mean * scale;
+    set(idx::kRot, 0.01);
+    set(idx::kVel, 0.01);
+    set(idx::kBg, s.gyro_std / std::sqrt(n) + 1e-3);
+  } else {
+    // Moving start: the window mean of the specific force still points roughly up.
+    state_.R_world_imu = gravityAlignedRotation(s.accel_mean);
+    state_.omega_imu = last.gyro_imu;
+    state_.acc_imu = last.accel_imu * scale;
+    set(idx::kRot, 0.2);
+    set(idx::kVel, 1.0);
+    set(idx::kBg, 0.02);
+  }
+  set(idx::kPos, 1e-3);
+  set(idx::kBa, 0.05);
+  set(idx::kGrav, 1e-3);
+  set(idx::kOmega, is_static ? 0.05 : 0.5);
+  set(idx::kAcc, is_static ? 0.2 : 2.0);
+  covariance_ = sigma.cwiseAbs2().asDiagonal();
+  time_ = last.t;
+  status_.state = InitState::kInitialized;
+  status_.static_start = is_static;
+  status_.accel_scale = scale;
+  status_.accel_unit = unit;
+  status_.message = std::string(is_static ? "static" : "moving") + " start, accel unit " + unit +
+                    ", gyro std " + fmt(s.gyro_std) + " rad/s over " + fmt(n) + " samples";
+  window_.clear();
+}
+
+}  // namespace pointwise_lio::core

@@ -1,0 +1,159 @@
+// Pipeline: input buffering and time ordering. The fusion steps are in pipeline_steps.cpp.
+#include "pointwise_lio/core/pipeline.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <limits>
+
+#include "pipeline_impl.hpp"
+#include "pointwise_lio/core/preprocess.hpp"
+
+namespace pointwise_lio::core {
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
+Pipeline::Impl::Impl(const PipelineConfig& cfg)
+    : config(cfg), initializer(cfg.imu, cfg.init), map(cfg.map.tree) {
+  noise.omega = cfg.filter.omega_process_noise;
+  noise.acc = cfg.filter.acc_process_noise;
+  noise.bg_walk = cfg.imu.gyro_bias_walk;
+  noise.ba_walk = cfg.imu.accel_bias_walk;
+  imu_model.gyro_noise = cfg.imu.gyro_noise_rad_s;
+  imu_model.accel_noise = cfg.imu.accel_noise_m_s2;
+  const bool check = cfg.imu.saturation_check;
+  imu_model.gyro_limit = (check && cfg.imu.gyro_range_rad_s > 0.0)
+                             ? cfg.imu.saturation_margin * cfg.imu.gyro_range_rad_s
+                             : 0.0;
+  imu_model.accel_limit = (check && cfg.imu.accel_range_m_s2 > 0.0)
+                              ? cfg.imu.saturation_margin * cfg.imu.accel_range_m_s2
+                              : 0.0;
+  point_config.knn = cfg.filter.knn;
+  point_config.max_neighbor_distance_m = cfg.filter.max_neighbor_distance_m;
+  point_config.plane_threshold_m = cfg.filter.plane_threshold_m;
+  point_config.max_residual_m = cfg.filter.max_residual_m;
+  point_config.residual_gate_sigma = cfg.filter.residual_gate_sigma;
+  point_config.point_noise_m = cfg.lidar.point_noise_m;
+  extrinsic.R_imu_lidar = cfg.lidar.R_imu_lidar();
+  extrinsic.p_imu_lidar = cfg.lidar.p_imu_lidar();
+}
+
+void Pipeline::Impl::insertImu(const ImuSample& sample) {
+  // Usually appended; an out-of-order sample is inserted at its place.
+  auto pos = imu_queue.end();
+  while (pos != imu_queue.begin() && std::prev(pos)->t > sample.t) --pos;
+  imu_queue.insert(pos, sample);
+  max_imu_time = std::max(max_imu_time, sample.t);
+}
+
+double Pipeline::Impl::horizon() const {
+  // Hold IMU data back until LiDAR data covers the same time, but not longer than the wait.
+  return std::max(std::min(max_lidar_time, max_imu_time),
+                  max_imu_time - config.max_lidar_wait_s);
+}
+
+ProcessOutput Pipeline::Impl::run(double horizon_time, bool flushing) {
+  ProcessOutput out;
+  out.scans.swap(finished_early);
+  const double point_limit = flushing ? kInf : std::min(horizon_time, max_imu_time);
+  while (true) {
+    PendingScan* next_scan = nullptr;
+    for (PendingScan& s : scans) {
+      if (!s.done() && (next_scan == nullptr || s.nextTime() < next_scan->nextTime())) {
+        next_scan = &s;
+      }
+    }
+    const double t_point = next_scan ? next_scan->nextTime() : kInf;
+    const double t_imu = imu_queue.empty() ? kInf : imu_queue.front().t;
+    const bool point_ready = next_scan != nullptr && t_point <= point_limit;
+    if (!imu_queue.empty() && t_imu <= horizon_time && (t_imu <= t_point || !point_ready)) {
+      processImu(imu_queue.front(), out);
+      imu_queue.pop_front();
+    } else if (point_ready) {
+      processPointRun(*next_scan, std::min(point_limit, std::nextafter(t_imu, -kInf)), out);
+    } else {
+      break;
+    }
+  }
+  scans.erase(std::remove_if(scans.begin(), scans.end(),
+                             [](const PendingScan& s) { return s.done(); }),
+              scans.end());
+  return out;
+}
+
+Pipeline::Pipeline(PipelineConfig config) {
+  config.validate();
+  impl_ = std::make_unique<Impl>(config);
+}
+
+Pipeline::~Pipeline() = default;
+
+void Pipeline::addImu(const ImuSample& sample) {
+  InputCounters& c = impl_->counters;
+  ++c.imu_received;
+  if (!std::isfinite(sample.t) || !sample.gyro_imu.allFinite() || !sample.accel_imu.allFinite()) {
+    ++c.imu_dropped_invalid;
+    return;
+  }
+  if (sample.t < impl_->filter_time) {
+    ++c.imu_dropped_out_of_order;
+    return;
+  }
+  impl_->insertImu(sample);
+}
+
+void Pipeline::addScan(const Scan& scan) {
+  const double cpu_start = threadCpuMs();
+  Impl& impl = *impl_;
+  ++impl.counters.scans_received;
+  PreprocessResult pre = preprocessScan(scan, impl.config.lidar);
+  impl.counters.points_dropped_invalid += pre.points_invalid;
+  PendingScan pending;
+  ScanReport& r = pending.report;
+  r.stamp = scan.stamp;
+  r.t_first = pre.t_first;
+  r.t_last = pre.t_last;
+  r.points_in = pre.points_in;
+  r.points_filtered = pre.points_filtered;
+  const double t_fused = impl.filter_time;
+  const auto late = std::partition_point(pre.points.begin(), pre.points.end(),
+                                         [t_fused](const TimedPoint& p) { return p.t < t_fused; });
+  r.points_late = static_cast<std::size_t>(late - pre.points.begin());
+  impl.counters.points_dropped_late += r.points_late;
+  pending.points.assign(late, pre.points.end());
+  r.points_used = pending.points.size();
+  if (pre.points_in > pre.points_invalid) impl.max_lidar_time = std::max(impl.max_lidar_time, r.t_last);
+  r.cpu_ms = threadCpuMs() - cpu_start;
+  if (pending.points.empty()) {
+    r.map_size = impl.map.size();
+    impl.finished_early.push_back(std::move(r));
+  } else {
+    impl.scans.push_back(std::move(pending));
+  }
+}
+
+ProcessOutput Pipeline::process() { return impl_->run(impl_->horizon(), false); }
+
+ProcessOutput Pipeline::flush() { return impl_->run(kInf, true); }
+
+void Pipeline::reset() {
+  const PipelineConfig config = impl_->config;
+  impl_ = std::make_unique<Impl>(config);
+}
+
+const InitStatus& Pipeline::initStatus() const { return impl_->initializer.status(); }
+const InputCounters& Pipeline::inputCounters() const { return impl_->counters; }
+bool Pipeline::hasOdometry() const { return impl_->has_odometry; }
+Odometry Pipeline::latestOdometry() const { return impl_->latest; }
+std::vector<Eigen::Vector3f> Pipeline::mapPoints() const { return impl_->map.points(); }
+std::size_t Pipeline::mapSize() const { return impl_->map.size(); }
+const PipelineConfig& Pipeline::config() const { return impl_->config; }
+
+}  // namespace pointwise_lio::core

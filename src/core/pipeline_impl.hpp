@@ -1,0 +1,83 @@
+// Private state of the Pipeline (not installed): the filter, the map, the input buffers.
+#pragma once
+
+#include <deque>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "pointwise_lio/core/filter.hpp"
+#include "pointwise_lio/core/ikd_tree.hpp"
+#include "pointwise_lio/core/initializer.hpp"
+#include "pointwise_lio/core/lidar_update.hpp"
+#include "pointwise_lio/core/pipeline.hpp"
+
+namespace pointwise_lio::core {
+
+/// Running totals used to fill each ScanReport by difference.
+struct FusionTotals {
+  std::size_t imu_samples = 0;
+  std::size_t saturated_gyro = 0;
+  std::size_t saturated_accel = 0;
+};
+
+/// A preprocessed scan whose points are being fused in time order.
+struct PendingScan {
+  ScanReport report;
+  std::vector<TimedPoint> points;  ///< sorted by time (IMU clock)
+  std::size_t next = 0;            ///< first point not yet fused
+  bool started = false;
+  FusionTotals at_start;
+  std::vector<Eigen::Vector3f> map_points;  ///< to insert when the scan is complete
+  bool done() const { return next >= points.size(); }
+  double nextTime() const {
+    return done() ? std::numeric_limits<double>::infinity() : points[next].t;
+  }
+};
+
+struct Pipeline::Impl {
+  explicit Impl(const PipelineConfig& cfg);
+
+  // Input ordering.
+  void insertImu(const ImuSample& sample);
+  ProcessOutput run(double horizon, bool flushing);
+  double horizon() const;
+
+  // The algorithm, one step each.
+  void processImu(const ImuSample& sample, ProcessOutput& out);
+  void processPointRun(PendingScan& scan, double t_end, ProcessOutput& out);
+  void fusePointGroup(PendingScan& scan, ProcessOutput& out);
+  void finishScan(PendingScan& scan, ProcessOutput& out);
+  void moveMapWindow();
+  Odometry odometry(double t) const;
+
+  PipelineConfig config;
+  ProcessNoise noise;
+  ImuMeasurementModel imu_model;
+  PointUpdateConfig point_config;
+  Extrinsic extrinsic;
+
+  Initializer initializer;
+  PointwiseEkf filter;
+  IkdTree map;
+  bool map_window_set = false;
+  Box3 map_window;
+
+  std::deque<ImuSample> imu_queue;  ///< sorted by time
+  std::deque<PendingScan> scans;    ///< in arrival order
+  std::vector<ScanReport> finished_early;  ///< scans with no points left to fuse
+  double filter_time = -std::numeric_limits<double>::infinity();  ///< last fused time
+  double max_imu_time = -std::numeric_limits<double>::infinity();
+  double max_lidar_time = -std::numeric_limits<double>::infinity();
+  FusionTotals totals;
+  std::size_t points_since_odometry = 0;
+  bool has_odometry = false;
+  Odometry latest;
+  InputCounters counters;
+  std::vector<Neighbor> knn_scratch;
+};
+
+/// Thread CPU time in ms.
+double threadCpuMs();
+
+}  // namespace pointwise_lio::core

@@ -1,0 +1,143 @@
+// End-to-end Pipeline tests on the synthetic room: accuracy, arrival order, counters, reset.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "pointwise_lio/core/pipeline.hpp"
+#include "pointwise_lio/core/so3.hpp"
+#include "synthetic_world.hpp"
+
+namespace pointwise_lio::core {
+namespace {
+
+PipelineConfig testConfig() {
+  PipelineConfig c;
+  c.lidar.extrinsic_translation = {0.0, 0.0, 0.1};
+  c.imu.gyro_noise_rad_s = 0.005;
+  c.imu.accel_noise_m_s2 = 0.05;
+  return c;
+}
+
+struct RunResult {
+  std::vector<Odometry> odometry;
+  std::vector<ScanReport> scans;
+  double max_position_error = 0.0;
+  double max_rotation_error = 0.0;
+};
+
+void score(const test::SyntheticConfig& sc, RunResult& r) {
+  for (const Odometry& o : r.odometry) {
+    const test::Pose gt = test::truePose(sc, o.t - sc.t0);
+    r.max_position_error = std::max(r.max_position_error, (o.p_world_imu - gt.p_world_imu).norm());
+    const Eigen::Matrix3d dR = gt.R_world_imu.transpose() * o.q_world_imu.toRotationMatrix();
+    r.max_rotation_error = std::max(r.max_rotation_error, so3::Log(dR).norm());
+  }
+}
+
+void append(ProcessOutput&& from, RunResult& to) {
+  to.odometry.insert(to.odometry.end(), from.odometry.begin(), from.odometry.end());
+  to.scans.insert(to.scans.end(), from.scans.begin(), from.scans.end());
+}
+
+// Feeds data the way a driver delivers it: IMU as it comes, each scan after its last point.
+RunResult runInOrder(const test::SyntheticConfig& sc, const PipelineConfig& pc) {
+  const std::vector<ImuSample> imu = test::makeImu(sc);
+  const std::vector<Scan> scans = test::makeScans(sc);
+  Pipeline pipeline(pc);
+  RunResult r;
+  std::size_t next_scan = 0;
+  for (const ImuSample& s : imu) {
+    pipeline.addImu(s);
+    while (next_scan < scans.size() && scans[next_scan].stamp + sc.scan_period_s <= s.t) {
+      pipeline.addScan(scans[next_scan++]);
+    }
+    append(pipeline.process(), r);
+  }
+  append(pipeline.flush(), r);
+  score(sc, r);
+  return r;
+}
+
+TEST(Pipeline, TracksSmoothMotionInSyntheticRoom) {
+  test::SyntheticConfig sc;
+  sc.gyro_noise = 0.005;
+  sc.accel_noise = 0.05;
+  sc.range_noise = 0.01;
+  const RunResult r = runInOrder(sc, testConfig());
+  ASSERT_GE(r.scans.size(), 55u);
+  EXPECT_LT(r.max_position_error, 0.05);
+  EXPECT_LT(r.max_rotation_error, 0.01);
+  std::size_t fused = 0;
+  for (const ScanReport& s : r.scans) fused += s.points_fused;
+  EXPECT_GT(fused, 50u * r.scans.size());
+  // Odometry at IMU rate, strictly increasing in time.
+  EXPECT_GE(r.odometry.size(), 1100u);
+  for (std::size_t i = 1; i < r.odometry.size(); ++i) {
+    ASSERT_GE(r.odometry[i].t, r.odometry[i - 1].t);
+  }
+}
+
+TEST(Pipeline, ArrivalOrderDoesNotMatter) {
+  test::SyntheticConfig sc;
+  sc.duration_s = 3.0;
+  const PipelineConfig pc = testConfig();
+  const RunResult ordered = runInOrder(sc, pc);
+  // Scans first, IMU shuffled in blocks, then one flush.
+  std::vector<ImuSample> imu = test::makeImu(sc);
+  for (std::size_t i = 0; i + 4 < imu.size(); i += 5) std::reverse(imu.begin() + i, imu.begin() + i + 5);
+  Pipeline pipeline(pc);
+  for (const Scan& s : test::makeScans(sc)) pipeline.addScan(s);
+  for (const ImuSample& s : imu) pipeline.addImu(s);
+  RunResult shuffled;
+  append(pipeline.flush(), shuffled);
+  score(sc, shuffled);
+  ASSERT_FALSE(shuffled.odometry.empty());
+  EXPECT_EQ(pipeline.inputCounters().imu_dropped_out_of_order, 0u);
+  EXPECT_LT((shuffled.odometry.back().p_world_imu - ordered.odometry.back().p_world_imu).norm(),
+            1e-3);
+  EXPECT_LT(shuffled.max_position_error, 0.05);
+}
+
+TEST(Pipeline, CountsInvalidAndLateInput) {
+  test::SyntheticConfig sc;
+  sc.duration_s = 2.0;
+  Pipeline pipeline(testConfig());
+  const std::vector<ImuSample> imu = test::makeImu(sc);
+  for (const ImuSample& s : imu) pipeline.addImu(s);
+  ImuSample bad = imu.back();
+  bad.gyro_imu.x() = std::numeric_limits<double>::quiet_NaN();
+  pipeline.addImu(bad);
+  pipeline.flush();
+  pipeline.addImu(imu.front());  // older than fused data
+  Scan late = test::makeScans(sc).front();
+  late.points[0].p_lidar.x() = std::numeric_limits<float>::quiet_NaN();
+  pipeline.addScan(late);
+  const ProcessOutput out = pipeline.process();
+  const InputCounters& c = pipeline.inputCounters();
+  EXPECT_EQ(c.imu_dropped_invalid, 1u);
+  EXPECT_EQ(c.imu_dropped_out_of_order, 1u);
+  EXPECT_EQ(c.points_dropped_invalid, 1u);
+  EXPECT_GT(c.points_dropped_late, 100u);
+  ASSERT_EQ(out.scans.size(), 1u);
+  EXPECT_EQ(out.scans[0].points_fused, 0u);
+  EXPECT_EQ(out.scans[0].points_used, 0u);
+  EXPECT_EQ(out.scans[0].points_late, c.points_dropped_late);
+}
+
+TEST(Pipeline, ResetClearsStateAndMap) {
+  test::SyntheticConfig sc;
+  sc.duration_s = 2.0;
+  Pipeline pipeline(testConfig());
+  for (const ImuSample& s : test::makeImu(sc)) pipeline.addImu(s);
+  for (const Scan& s : test::makeScans(sc)) pipeline.addScan(s);
+  pipeline.flush();
+  EXPECT_GT(pipeline.mapSize(), 100u);
+  EXPECT_EQ(pipeline.initStatus().state, InitState::kInitialized);
+  pipeline.reset();
+  EXPECT_EQ(pipeline.mapSize(), 0u);
+  EXPECT_FALSE(pipeline.hasOdometry());
+  EXPECT_EQ(pipeline.initStatus().state, InitState::kWaitingForImu);
+}
+
+}  // namespace
+}  // namespace pointwise_lio::core
