@@ -205,6 +205,64 @@ TEST(IkdTree, VoxelThinningKeepsOnePointPerVoxelNearestItsCentre) {
   // Re-inserting the same cloud adds nothing.
   EXPECT_EQ(tree.insert(cloud), 0u);
   EXPECT_EQ(tree.size(), live.size());
+  // Points moved in place by better ones: the live boxes must still prune correctly.
+  expectKnnMatches(tree, live, rng, 5.0f);
+  Box3 box;
+  box.min = {-1.0f, -2.0f, -4.0f};
+  box.max = {3.0f, 4.0f, 1.0f};
+  const Cloud kept = filterOutside(live, box);
+  EXPECT_EQ(tree.deleteBox(box), live.size() - kept.size());
+  expectKnnMatches(tree, kept, rng, 5.0f);
+}
+
+TEST(IkdTree, ThinningAfterUnthinnedBuildKeepsTheBestPointOnly) {
+  IkdTreeConfig config;
+  config.voxel_size_m = 1.0;
+  IkdTree tree(config);
+  // build() does not thin: three points in voxel (0,0,0), centre (0.5, 0.5, 0.5).
+  tree.build({{0.1f, 0.1f, 0.1f}, {0.9f, 0.9f, 0.2f}, {0.3f, 0.6f, 0.5f}, {5.5f, 5.5f, 5.5f}});
+  EXPECT_EQ(tree.size(), 4u);
+  EXPECT_EQ(tree.insert({{0.2f, 0.2f, 0.2f}}), 0u) << "worse than the best occupant";
+  EXPECT_EQ(tree.insert({{0.5f, 0.5f, 0.45f}}), 1u) << "better than every occupant";
+  EXPECT_EQ(tree.size(), 2u);
+  std::vector<Neighbor> out;
+  tree.knn({0.0f, 0.0f, 0.0f}, 4, 100.0f, out);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_TRUE(out[0].point.isApprox(Eigen::Vector3f(0.5f, 0.5f, 0.45f)));
+  EXPECT_EQ(tree.insert({{5.5f, 5.5f, 5.49f}}), 0u) << "the centre itself cannot be beaten";
+  EXPECT_EQ(tree.insert({{-0.5f, 0.5f, 0.5f}}), 1u) << "a new voxel, across a face";
+  EXPECT_EQ(tree.size(), 3u);
+}
+
+// Small fully deleted sub-trees stay lazily tagged; inserts that walk through them must pass the
+// tag on to the children and never bring deleted points back.
+TEST(IkdTree, InsertIntoDeletedRegionsDoesNotResurrectPoints) {
+  std::mt19937 rng(21);
+  Cloud all = randomCloud(20000, 10.0f, rng);
+  IkdTree tree(noThinning());
+  tree.build(all);
+  std::uniform_real_distribution<float> u(-9.0f, 7.5f);
+  std::vector<Box3> boxes;
+  for (int j = 0; j < 30; ++j) {
+    Box3 box;
+    box.min = {u(rng), u(rng), u(rng)};
+    box.max = box.min + Eigen::Vector3f::Constant(1.5f);
+    const Cloud kept = filterOutside(all, box);
+    EXPECT_EQ(tree.deleteBox(box), all.size() - kept.size());
+    all = kept;
+    boxes.push_back(box);
+  }
+  std::uniform_real_distribution<float> unit(0.0f, 1.5f);
+  Cloud fresh;
+  for (int j = 0; j < 6000; ++j) {
+    const Box3& box = boxes[j % boxes.size()];
+    fresh.push_back(box.min + Eigen::Vector3f(unit(rng), unit(rng), unit(rng)));
+  }
+  EXPECT_EQ(tree.insert(fresh), fresh.size());
+  all.insert(all.end(), fresh.begin(), fresh.end());
+  EXPECT_EQ(tree.size(), all.size());
+  EXPECT_EQ(tree.points().size(), all.size());
+  expectKnnMatches(tree, all, rng, 10.0f);
 }
 
 TEST(IkdTree, DeleteOutsideLeavesNothingOutside) {
