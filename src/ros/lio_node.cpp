@@ -213,7 +213,9 @@ void LioNode::feedCloud(const PendingCloud& pending) {
     ROS_INFO_STREAM("pointwise_lio: cloud on " << input_config_.lidar_topic << ": "
                                                << result.decision.layout << "; "
                                                << result.decision.summary());
-    stats_.update([&](NodeStatsSnapshot& s) { s.cloud_decision = result.decision.summary(); });
+    stats_.update([&](NodeStatsSnapshot& s) {
+      s.cloud_decision = result.decision.layout + "; " + result.decision.summary();
+    });
   }
   const ClockCheck clock = clock_checker_->addCloudStamp(result.scan.stamp);
   if (clock.mismatch) ROS_ERROR_STREAM_THROTTLE(10.0, "pointwise_lio: " << clock.message);

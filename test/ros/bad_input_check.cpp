@@ -1,0 +1,254 @@
+// rostest checker (bad_input.test): feeds the running node a live static IMU stream and, on the
+// LiDAR topic, empty, missing-field, NaN, random, truncated and wrongly typed clouds, a message of
+// the wrong type, then valid PointCloud2 and Livox CustomMsg sweeps. The node must stay alive,
+// count the refused clouds in its diagnostics, keep publishing odometry and accept the valid data.
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <std_srvs/Trigger.h>
+
+#include <atomic>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <random>
+#include <thread>
+
+#include "pointwise_lio/ros/livox_custom_msg.hpp"
+#include "synthetic_scene.hpp"
+#include "test_helpers.hpp"
+
+namespace {
+
+using pointwise_lio::test::waitFor;
+using sensor_msgs::PointField;
+
+sensor_msgs::PointCloud2 cloud(const std::vector<std::pair<std::string, std::uint8_t>>& fields,
+                               std::size_t points) {
+  sensor_msgs::PointCloud2 msg;
+  msg.header.stamp = ros::Time::now();
+  msg.header.frame_id = "lidar_link";
+  std::uint32_t offset = 0;
+  for (const auto& [name, type] : fields) {
+    PointField field;
+    field.name = name;
+    field.offset = offset;
+    field.datatype = type;
+    field.count = 1;
+    msg.fields.push_back(field);
+    offset += type == PointField::FLOAT64 ? 8 : type == PointField::UINT8 ? 1 : 4;
+  }
+  msg.point_step = offset;
+  msg.height = 1;
+  msg.width = static_cast<std::uint32_t>(points);
+  msg.row_step = msg.point_step * msg.width;
+  msg.data.assign(msg.row_step, 0);
+  return msg;
+}
+
+const std::vector<std::pair<std::string, std::uint8_t>> kXyzT = {
+    {"x", PointField::FLOAT32}, {"y", PointField::FLOAT32}, {"z", PointField::FLOAT32},
+    {"t", PointField::UINT32}};
+
+/// A valid sweep of the synthetic room seen from rest, stamped now.
+std::vector<pointwise_lio::test::LidarPoint> staticSweep(double t_start) {
+  pointwise_lio::test::SceneSettings scene;
+  scene.t0 = 1e9;  // far future: the trajectory is still at rest
+  return pointwise_lio::test::sweep(scene, t_start);
+}
+
+sensor_msgs::PointCloud2 validCloud() {
+  const double t_start = ros::Time::now().toSec() - 0.1;
+  const auto points = staticSweep(t_start);
+  sensor_msgs::PointCloud2 msg = cloud(kXyzT, points.size());
+  msg.header.stamp = ros::Time(t_start);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto t_ns = static_cast<std::uint32_t>((points[i].t - t_start) * 1e9);
+    std::memcpy(&msg.data[i * 16], points[i].p_lidar.data(), 12);
+    std::memcpy(&msg.data[i * 16 + 12], &t_ns, 4);
+  }
+  return msg;
+}
+
+pointwise_lio::ros1::livox2::CustomMsg validLivox() {
+  const double t_start = ros::Time::now().toSec() - 0.1;
+  pointwise_lio::ros1::livox2::CustomMsg msg;
+  msg.header.stamp = ros::Time(t_start);
+  msg.header.frame_id = "lidar_link";
+  msg.timebase = static_cast<std::uint64_t>(t_start * 1e9);
+  for (const auto& p : staticSweep(t_start)) {
+    pointwise_lio::ros1::livox2::CustomPoint out;
+    out.offset_time = static_cast<std::uint32_t>((p.t - t_start) * 1e9);
+    out.x = p.p_lidar.x();
+    out.y = p.p_lidar.y();
+    out.z = p.p_lidar.z();
+    out.line = static_cast<std::uint8_t>(p.ring);
+    msg.points.push_back(out);
+  }
+  msg.point_num = static_cast<std::uint32_t>(msg.points.size());
+  return msg;
+}
+
+class BadInput : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    pnh_.param<std::string>("ns", ns_, "/pointwise_lio");
+    diag_sub_ = nh_.subscribe<diagnostic_msgs::DiagnosticArray>(
+        "/diagnostics", 10, [this](const diagnostic_msgs::DiagnosticArray::ConstPtr& msg) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          for (const auto& status : msg->status) {
+            if (status.name.find("inputs") == std::string::npos) continue;
+            for (const auto& kv : status.values) inputs_[kv.key] = kv.value;
+            ++diag_updates_;
+          }
+        });
+    odom_sub_ = nh_.subscribe<nav_msgs::Odometry>(
+        ns_ + "/odometry", 100, [this](const nav_msgs::Odometry::ConstPtr&) { ++odometry_; });
+    imu_pub_ = nh_.advertise<sensor_msgs::Imu>("/imu", 100);
+    imu_thread_ = std::thread([this] { publishImu(); });
+  }
+  void TearDown() override {
+    stop_ = true;
+    imu_thread_.join();
+  }
+
+  void publishImu() {
+    std::mt19937 rng(3);
+    std::normal_distribution<double> noise(0.0, 0.005);
+    ros::WallRate rate(200.0);
+    while (!stop_ && ros::ok()) {
+      sensor_msgs::Imu msg;
+      msg.header.stamp = ros::Time::now();
+      msg.header.frame_id = "imu_link";
+      msg.angular_velocity.x = noise(rng);
+      msg.angular_velocity.y = noise(rng);
+      msg.angular_velocity.z = noise(rng);
+      msg.linear_acceleration.x = noise(rng);
+      msg.linear_acceleration.y = noise(rng);
+      msg.linear_acceleration.z = 9.81 + noise(rng);
+      imu_pub_.publish(msg);
+      rate.sleep();
+    }
+  }
+
+  long inputValue(const std::string& key) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = inputs_.find(key);
+    return it == inputs_.end() ? -1 : std::atol(it->second.c_str());
+  }
+  std::string inputText(const std::string& key) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = inputs_.find(key);
+    return it == inputs_.end() ? "" : it->second;
+  }
+
+  template <class Msg>
+  ros::Publisher connectedPublisher(const std::string& topic) {
+    ros::Publisher pub = nh_.advertise<Msg>(topic, 10);
+    EXPECT_TRUE(waitFor([&] { return pub.getNumSubscribers() > 0; }, 10.0))
+        << "the node does not subscribe to " << topic << " (" << ros::message_traits::datatype<Msg>()
+        << ")";
+    return pub;
+  }
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle pnh_{"~"};
+  std::string ns_;
+  std::mutex mutex_;
+  std::map<std::string, std::string> inputs_;
+  std::size_t diag_updates_ = 0;
+  std::atomic<std::size_t> odometry_{0};
+  std::atomic<bool> stop_{false};
+  ros::Subscriber diag_sub_, odom_sub_;
+  ros::Publisher imu_pub_;
+  std::thread imu_thread_;
+};
+
+TEST_F(BadInput, NodeSurvivesAndReports) {
+  ASSERT_TRUE(waitFor([&] { return imu_pub_.getNumSubscribers() > 0; }, 20.0)) << "node not up";
+  std::vector<sensor_msgs::PointCloud2> bad;
+  bad.push_back(cloud(kXyzT, 0));                                        // empty
+  bad.push_back(cloud({{"x", PointField::FLOAT32}, {"y", PointField::FLOAT32}}, 100));  // no z
+  sensor_msgs::PointCloud2 nan_cloud = cloud(kXyzT, 500);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (std::size_t i = 0; i < 500; ++i) std::memcpy(&nan_cloud.data[i * 16], &nan, 4);
+  bad.push_back(nan_cloud);                                              // NaN
+  sensor_msgs::PointCloud2 random_cloud = cloud(kXyzT, 2000);
+  std::mt19937 rng(11);
+  for (auto& byte : random_cloud.data) byte = static_cast<std::uint8_t>(rng());
+  bad.push_back(random_cloud);                                           // random bytes
+  sensor_msgs::PointCloud2 truncated = cloud(kXyzT, 1000);
+  truncated.data.resize(truncated.data.size() / 2);
+  bad.push_back(truncated);                                              // data too short
+  bad.push_back(cloud({{"x", PointField::FLOAT32}, {"y", PointField::FLOAT32},
+                       {"z", PointField::INT8}}, 100));                  // z of the wrong type
+  {
+    ros::Publisher pub = connectedPublisher<sensor_msgs::PointCloud2>("/points");
+    for (auto& msg : bad) {
+      msg.header.stamp = ros::Time::now();
+      pub.publish(msg);
+      ros::WallDuration(0.2).sleep();
+    }
+    for (int i = 0; i < 5; ++i) {
+      pub.publish(validCloud());
+      ros::WallDuration(0.1).sleep();
+    }
+    ros::WallDuration(0.5).sleep();
+  }
+  {
+    ros::Publisher pub = connectedPublisher<sensor_msgs::Imu>("/points");  // wrong message type
+    for (int i = 0; i < 3; ++i) {
+      pub.publish(sensor_msgs::Imu());
+      ros::WallDuration(0.1).sleep();
+    }
+    ros::WallDuration(0.5).sleep();
+  }
+  const std::size_t sent = bad.size() + 5 + 3;
+  ASSERT_TRUE(waitFor([&] { return inputValue("clouds received") >= long(sent); }, 10.0))
+      << "diagnostics report " << inputValue("clouds received") << " clouds of " << sent;
+  const long refused_before_livox = inputValue("clouds refused");
+  std::printf("refused %ld of %zu clouds; last error: %s\n", refused_before_livox, sent,
+              inputText("last cloud error").c_str());
+  EXPECT_GE(refused_before_livox, 5) << "missing-field, truncated, wrong-field-type, wrong-type";
+  EXPECT_LE(refused_before_livox, long(sent - 5)) << "valid clouds were refused";
+  EXPECT_FALSE(inputText("last cloud error").empty());
+
+  {
+    ros::Publisher pub = connectedPublisher<pointwise_lio::ros1::livox2::CustomMsg>("/points");
+    for (int i = 0; i < 5; ++i) {
+      pub.publish(validLivox());
+      ros::WallDuration(0.1).sleep();
+    }
+  }
+  ASSERT_TRUE(waitFor([&] { return inputValue("clouds received") >= long(sent + 5); }, 10.0));
+  ros::WallDuration(1.5).sleep();  // one more diagnostics period
+  EXPECT_EQ(inputValue("clouds refused"), refused_before_livox) << "Livox CustomMsg refused: "
+                                                                << inputText("last cloud error");
+  std::printf("point times: %s\n", inputText("point times").c_str());
+  EXPECT_NE(inputText("point times").find("CustomMsg"), std::string::npos)
+      << inputText("point times");
+
+  // Alive: odometry keeps coming and the services answer.
+  const std::size_t odometry_before = odometry_;
+  EXPECT_TRUE(waitFor([&] { return odometry_ > odometry_before + 50; }, 5.0))
+      << "odometry stopped (" << odometry_ << " messages)";
+  std_srvs::Trigger reset;
+  EXPECT_TRUE(ros::service::call(ns_ + "/reset", reset));
+  EXPECT_TRUE(reset.response.success);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "bad_input_test");
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const int result = RUN_ALL_TESTS();
+  spinner.stop();
+  ros::shutdown();
+  return result;
+}

@@ -1,0 +1,104 @@
+// Helpers of the rostest checkers: wall-clock waiting and readers for the files the services
+// write (PCD header + payload size, TUM lines).
+#pragma once
+
+#include <ros/ros.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace pointwise_lio::test {
+
+/// Waits (wall clock, spinning elsewhere) until `done` or `timeout_s`; true when done.
+inline bool waitFor(const std::function<bool()>& done, double timeout_s) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
+  while (ros::ok() && ros::WallTime::now() < end) {
+    if (done()) return true;
+    ros::WallDuration(0.05).sleep();
+  }
+  return done();
+}
+
+struct PcdInfo {
+  bool ok = false;
+  std::string error;
+  long points = -1;
+  std::vector<std::string> fields;
+  std::size_t payload_bytes = 0;
+};
+
+/// Reads a binary PCD header and checks that the payload holds exactly POINTS x 12 bytes.
+inline PcdInfo readPcd(const std::string& path) {
+  PcdInfo info;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    info.error = "cannot open " + path;
+    return info;
+  }
+  std::string line, data_kind;
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    if (key == "FIELDS") {
+      for (std::string f; words >> f;) info.fields.push_back(f);
+    } else if (key == "POINTS") {
+      words >> info.points;
+    } else if (key == "DATA") {
+      words >> data_kind;
+      break;
+    }
+  }
+  const std::streampos header_end = in.tellg();
+  in.seekg(0, std::ios::end);
+  info.payload_bytes = static_cast<std::size_t>(in.tellg() - header_end);
+  if (data_kind != "binary") {
+    info.error = "DATA is '" + data_kind + "', expected binary";
+  } else if (info.points < 0 || info.payload_bytes != static_cast<std::size_t>(info.points) * 12) {
+    info.error = "payload of " + std::to_string(info.payload_bytes) + " bytes for " +
+                 std::to_string(info.points) + " x y z float32 points";
+  } else {
+    info.ok = true;
+  }
+  return info;
+}
+
+struct TumPose {
+  double t, x, y, z, qx, qy, qz, qw;
+};
+
+/// Parses "t x y z qx qy qz qw" lines; `error` names the first bad line.
+inline std::vector<TumPose> readTum(const std::string& path, std::string& error) {
+  std::vector<TumPose> poses;
+  std::ifstream in(path);
+  if (!in) error = "cannot open " + path;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream words(line);
+    TumPose p{};
+    std::string extra;
+    if (!(words >> p.t >> p.x >> p.y >> p.z >> p.qx >> p.qy >> p.qz >> p.qw) || (words >> extra)) {
+      error = path + ":" + std::to_string(number) + ": not 8 numbers: " + line;
+      break;
+    }
+    poses.push_back(p);
+  }
+  return poses;
+}
+
+/// A fresh directory under /tmp.
+inline std::string makeTempDir(const std::string& stem) {
+  std::string pattern = "/tmp/" + stem + "_XXXXXX";
+  std::vector<char> buffer(pattern.begin(), pattern.end());
+  buffer.push_back('\0');
+  const char* dir = mkdtemp(buffer.data());
+  return dir ? std::string(dir) : std::string("/tmp");
+}
+
+}  // namespace pointwise_lio::test
