@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "pointwise_lio/core/types.hpp"
+#include "pointwise_lio/sim/lidar_model.hpp"
 
 namespace pointwise_lio::sim {
 
@@ -31,12 +32,19 @@ struct SimConfig {
   double accel_noise_m_s2 = 0.02;
   double gyro_bias_walk = 1e-5;          ///< rad/s^2/sqrt(Hz)
   double accel_bias_walk = 1e-4;         ///< m/s^3/sqrt(Hz)
+  double gyro_bias_initial = 0.003;      ///< rad/s, std of the initial bias per axis
+  double accel_bias_initial = 0.03;      ///< m/s^2, std of the initial bias per axis
   double imu_time_jitter_s = 0.0;
   double imu_dropout_probability = 0.0;
   bool noise_free = false;               ///< exact IMU and ranges (for tests)
   // LiDAR
+  bool lidar_enabled = true;             ///< false: IMU and ground truth only (fast, for tests)
   double range_noise_m = 0.01;
   double dropout_probability = 0.01;
+  int lidar_columns = 0;                 ///< Ouster: 512 | 1024 | 2048 (0: 1024)
+  /// true: T_imu_lidar is the LiDAR model's documented default (LidarSpec); false: the
+  /// p_imu_lidar / q_imu_lidar below.
+  bool use_model_extrinsic = true;
   /// T_imu_lidar (maps LiDAR-frame points into the IMU frame).
   Eigen::Vector3d p_imu_lidar = Eigen::Vector3d(0.0, 0.0, 0.05);
   Eigen::Quaterniond q_imu_lidar = Eigen::Quaterniond::Identity();
@@ -50,15 +58,37 @@ struct GroundTruthPose {
   Eigen::Vector3d p_world_imu = Eigen::Vector3d::Zero();
 };
 
+/// Per-point driver fields of one scan, parallel to Scan::points.
+struct ScanChannels {
+  double start_time = 0.0;             ///< s, scan start on the LiDAR clock (= Scan::stamp)
+  std::vector<std::uint16_t> ring;     ///< beam / line
+  std::vector<std::uint32_t> column;   ///< firing index (organised clouds: the column)
+  std::vector<std::uint8_t> reflectivity;
+};
+
 struct Recording {
   SimConfig config;
   std::vector<core::ImuSample> imu;      ///< in m/s^2 unless config.accel_in_g (then in g)
   std::vector<core::Scan> scans;         ///< per-point absolute times on the LiDAR clock
   std::vector<GroundTruthPose> ground_truth;  ///< IMU frame in the world frame, IMU rate
   double scan_period_s = 0.1;
+  std::vector<ScanChannels> channels;    ///< parallel to scans
+  LidarSpec lidar;                       ///< model, topics, frames, ranges
+  Eigen::Vector3d p_imu_lidar = Eigen::Vector3d::Zero();  ///< T_imu_lidar actually used
+  Eigen::Quaterniond q_imu_lidar = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d gyro_bias_initial = Eigen::Vector3d::Zero();   ///< rad/s, drawn
+  Eigen::Vector3d accel_bias_initial = Eigen::Vector3d::Zero();  ///< m/s^2, drawn
+  double generation_time_s = 0.0;        ///< wall-clock time simulate() took
 };
 
 /// Throws std::invalid_argument naming the field for unknown names or bad values.
 Recording simulate(const SimConfig& config);
+
+/// Throws std::invalid_argument naming the field (also called by simulate()).
+void validate(const SimConfig& config);
+
+/// Gravity in the world frame used for the specific force: f = R_world_imu^T (a - g_world).
+inline Eigen::Vector3d gravityWorld() { return Eigen::Vector3d(0.0, 0.0, -9.81); }
+constexpr double kStandardGravity = 9.81;  ///< m/s^2 per g for accel_in_g
 
 }  // namespace pointwise_lio::sim

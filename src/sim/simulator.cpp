@@ -1,0 +1,83 @@
+// simulate(): scene + trajectory + IMU + LiDAR models -> a Recording.
+#include "pointwise_lio/sim/simulator.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "sim_internal.hpp"
+
+namespace pointwise_lio::sim {
+namespace {
+
+void require(bool ok, const std::string& field, const std::string& rule, double value) {
+  if (!ok) {
+    throw std::invalid_argument(field + ": " + rule + " (got " + std::to_string(value) + ")");
+  }
+}
+
+}  // namespace
+
+void validate(const SimConfig& c) {
+  require(std::isfinite(c.duration_s) && c.duration_s > 0.0 && c.duration_s <= 3600.0,
+          "duration", "must be in (0, 3600] s", c.duration_s);
+  require(c.moving_start || c.duration_s >= c.static_start_s + 0.5, "duration",
+          "must exceed static_start_s by at least 0.5 s", c.duration_s);
+  require(c.static_start_s >= 0.0, "static_start_s", "must be >= 0", c.static_start_s);
+  require(c.imu_rate_hz >= 100.0 && c.imu_rate_hz <= 400.0, "imu_rate", "must be in [100, 400] Hz",
+          c.imu_rate_hz);
+  require(c.gyro_range_rad_s > 0.0, "gyro_range", "must be > 0 rad/s", c.gyro_range_rad_s);
+  require(c.accel_range_m_s2 > 0.0, "accel_range", "must be > 0 m/s^2", c.accel_range_m_s2);
+  for (auto [name, v] : {std::pair<const char*, double>{"gyro_noise", c.gyro_noise_rad_s},
+                         {"accel_noise", c.accel_noise_m_s2},
+                         {"gyro_bias_walk", c.gyro_bias_walk},
+                         {"accel_bias_walk", c.accel_bias_walk},
+                         {"gyro_bias_initial", c.gyro_bias_initial},
+                         {"accel_bias_initial", c.accel_bias_initial},
+                         {"imu_time_jitter", c.imu_time_jitter_s},
+                         {"range_noise", c.range_noise_m}}) {
+    require(std::isfinite(v) && v >= 0.0, name, "must be >= 0", v);
+  }
+  require(c.imu_dropout_probability >= 0.0 && c.imu_dropout_probability < 1.0,
+          "imu_dropout_probability", "must be in [0, 1)", c.imu_dropout_probability);
+  require(c.dropout_probability >= 0.0 && c.dropout_probability < 1.0, "dropout_probability",
+          "must be in [0, 1)", c.dropout_probability);
+  require(std::abs(c.lidar_time_offset_s) < 1.0, "lidar_time_offset", "must be within +-1 s",
+          c.lidar_time_offset_s);
+  require(std::abs(c.q_imu_lidar.norm() - 1.0) < 1e-6, "q_imu_lidar", "must be a unit quaternion",
+          c.q_imu_lidar.norm());
+  require(c.start_time_s >= 1.0, "start_time", "must be >= 1 s (ROS time 0 means unset)",
+          c.start_time_s);
+}
+
+Recording simulate(const SimConfig& config) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  validate(config);
+  const Scene scene = makeScene(config.scene);
+  const LidarModel lidar(config.lidar, config.lidar_columns);
+  TrajectoryOptions options;
+  options.duration_s = config.duration_s;
+  options.static_start_s = config.static_start_s;
+  options.moving_start = config.moving_start;
+  const Trajectory trajectory = makeTrajectory(config.trajectory, scene.track(), options);
+
+  Recording out;
+  out.config = config;
+  out.lidar = lidar.spec();
+  out.scan_period_s = lidar.spec().scan_period_s;
+  if (config.use_model_extrinsic) {
+    out.p_imu_lidar = lidar.spec().p_imu_lidar;
+    out.q_imu_lidar = Eigen::Quaterniond(lidar.spec().R_imu_lidar);
+  } else {
+    out.p_imu_lidar = config.p_imu_lidar;
+    out.q_imu_lidar = config.q_imu_lidar.normalized();
+  }
+  detail::simulateImu(config, trajectory, out);
+  if (config.lidar_enabled) detail::simulateLidar(config, trajectory, scene, lidar, out);
+  out.generation_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return out;
+}
+
+}  // namespace pointwise_lio::sim

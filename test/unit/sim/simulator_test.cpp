@@ -1,0 +1,98 @@
+// simulate(): the same seed gives the same recording, another seed another one; bad
+// configurations are rejected naming the field; ground truth is at the IMU rate.
+#include "pointwise_lio/sim/simulator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+namespace pointwise_lio::sim {
+namespace {
+
+SimConfig small() {
+  SimConfig c;
+  c.scene = "corridor";
+  c.trajectory = "legged";
+  c.lidar = "velodyne_vlp16";
+  c.duration_s = 3.2;
+  return c;
+}
+
+bool sameRecording(const Recording& a, const Recording& b) {
+  if (a.imu.size() != b.imu.size() || a.scans.size() != b.scans.size()) return false;
+  for (size_t k = 0; k < a.imu.size(); ++k) {
+    if (a.imu[k].t != b.imu[k].t || a.imu[k].gyro_imu != b.imu[k].gyro_imu ||
+        a.imu[k].accel_imu != b.imu[k].accel_imu)
+      return false;
+  }
+  for (size_t k = 0; k < a.scans.size(); ++k) {
+    const auto& pa = a.scans[k].points;
+    const auto& pb = b.scans[k].points;
+    if (pa.size() != pb.size()) return false;
+    for (size_t i = 0; i < pa.size(); ++i) {
+      if (pa[i].t != pb[i].t || pa[i].p_lidar != pb[i].p_lidar) return false;
+    }
+  }
+  return true;
+}
+
+TEST(Simulator, SameSeedSameRecordingOtherSeedOtherNoise) {
+  const Recording a = simulate(small());
+  const Recording b = simulate(small());
+  EXPECT_TRUE(sameRecording(a, b));
+  SimConfig other = small();
+  other.seed = 2;
+  const Recording c = simulate(other);
+  EXPECT_FALSE(sameRecording(a, c));
+  // The ground truth does not depend on the seed.
+  ASSERT_EQ(a.ground_truth.size(), c.ground_truth.size());
+  EXPECT_EQ(a.ground_truth.back().p_world_imu, c.ground_truth.back().p_world_imu);
+}
+
+TEST(Simulator, GroundTruthAtImuRate) {
+  SimConfig c = small();
+  c.imu_rate_hz = 250.0;
+  c.lidar_enabled = false;
+  const Recording r = simulate(c);
+  ASSERT_EQ(r.ground_truth.size(), static_cast<size_t>(3.2 * 250) + 1);
+  for (size_t k = 1; k < r.ground_truth.size(); ++k) {
+    EXPECT_NEAR(r.ground_truth[k].t - r.ground_truth[k - 1].t, 1.0 / 250.0, 1e-9);
+  }
+  EXPECT_EQ(r.ground_truth.front().t, c.start_time_s);
+}
+
+void expectRejected(SimConfig c, const char* field) {
+  try {
+    simulate(c);
+    ADD_FAILURE() << "accepted a bad " << field;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::strstr(e.what(), field), nullptr) << e.what();
+  }
+}
+
+TEST(Simulator, RejectsBadConfigurationsNamingTheField) {
+  SimConfig c = small();
+  c.imu_rate_hz = 1000;
+  expectRejected(c, "imu_rate");
+  c = small();
+  c.duration_s = 1.2;
+  expectRejected(c, "duration");
+  c = small();
+  c.dropout_probability = 1.0;
+  expectRejected(c, "dropout_probability");
+  c = small();
+  c.gyro_noise_rad_s = -1;
+  expectRejected(c, "gyro_noise");
+  c = small();
+  c.scene = "mars";
+  expectRejected(c, "scene");
+  c = small();
+  c.lidar = "kinect";
+  expectRejected(c, "lidar");
+  c = small();
+  c.trajectory = "orbit";
+  expectRejected(c, "trajectory");
+}
+
+}  // namespace
+}  // namespace pointwise_lio::sim
