@@ -58,13 +58,18 @@ bool tryRelative(const TimeFieldStats& stats, std::uint8_t datatype,
   return std::isfinite(best_score);
 }
 
-bool tryAbsolute(const TimeFieldStats& stats, double header_s, const CloudInputConfig& config,
-                 TimeInterpretation& out) {
+bool tryAbsolute(const TimeFieldStats& stats, std::uint8_t datatype, double header_s,
+                 const CloudInputConfig& config, TimeInterpretation& out) {
   const double mid = 0.5 * (stats.min + stats.max);
+  const double span = stats.max - stats.min;
+  // A sweep's absolute times still span about one period at most.
+  auto spanFits = [&](const std::string& unit) {
+    return span * unitScale(unit) <= 1.5 * config.scan_period_s;
+  };
   double best = std::numeric_limits<double>::infinity();
   for (const auto& unit : candidateUnits(config)) {
     const double gap = std::abs(mid * unitScale(unit) - header_s);
-    if (gap <= absoluteTolerance(config) && gap < best) {
+    if (spanFits(unit) && gap <= absoluteTolerance(config) && gap < best) {
       best = gap;
       out.unit = unit;
     }
@@ -74,10 +79,12 @@ bool tryAbsolute(const TimeFieldStats& stats, double header_s, const CloudInputC
     out.confident = true;
     return true;
   }
-  // Not near the header: accept values that look like Unix time (1973..2286) on another clock.
+  // Not near the header: accept float64 values that look like Unix time (1973..2286), i.e. a
+  // time field on another clock than the header stamp.
+  if (datatype != sensor_msgs::PointField::FLOAT64) return false;
   for (const auto& unit : candidateUnits(config)) {
     const double t = mid * unitScale(unit);
-    if (t >= 1e8 && t <= 1e10) {
+    if (spanFits(unit) && t >= 1e8 && t <= 1e10) {
       out.unit = unit;
       out.absolute = true;
       out.confident = true;
@@ -105,7 +112,7 @@ TimeInterpretation interpretTimeField(const TimeFieldStats& stats, std::uint8_t 
   if (config.time_reference != "absolute" && tryRelative(stats, datatype, config, out)) {
     return out;
   }
-  if (config.time_reference != "relative" && tryAbsolute(stats, header_s, config, out)) {
+  if (config.time_reference != "relative" && tryAbsolute(stats, datatype, header_s, config, out)) {
     return out;
   }
   // Nothing fits: honour the config, else guess from the datatype, and say so.
@@ -171,12 +178,15 @@ AzimuthTiming azimuthTiming(const std::vector<Eigen::Vector3f>& points,
   // Unordered points give no clear sum: Velodyne and Ouster spin clockwise seen from above.
   out.direction = travelled > M_PI / 2 ? 1 : -1;
 
-  const double eps = 5.0 * M_PI / 180.0;  // returns just "before" the first one stay near 0
+  // Returns in the first half of the message just "behind" the first one (lasers with azimuth
+  // offsets within a firing) belong to the sweep start, not its end.
+  const double eps = 5.0 * M_PI / 180.0;
   out.offsets_s.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    double angle = std::fmod(out.direction * (azimuth[i] - azimuth[0]) + eps, 2 * M_PI);
+    double angle = std::fmod(out.direction * (azimuth[i] - azimuth[0]), 2 * M_PI);
     if (angle < 0.0) angle += 2 * M_PI;
-    out.offsets_s[i] = (angle - eps) / (2 * M_PI) * period_s;
+    if (angle > 2 * M_PI - eps && i < n / 2) angle -= 2 * M_PI;
+    out.offsets_s[i] = angle / (2 * M_PI) * period_s;
   }
   out.coverage_deg = azimuthCoverageDeg(points);
   return out;

@@ -38,7 +38,7 @@ std::string checkScanTimes(double t_min, double t_max, double header_s,
                            const CloudInputConfig& config);
 
 struct AzimuthTiming {
-  std::vector<double> offsets_s;  ///< per point, from the sweep start, in [-eps, period)
+  std::vector<double> offsets_s;  ///< per point from the sweep start, s, about [0, period)
   int direction = -1;             ///< +1 counter-clockwise, -1 clockwise (seen from above)
   double coverage_deg = 0.0;      ///< azimuth degrees covered by points
 };

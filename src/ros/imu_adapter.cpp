@@ -49,19 +49,23 @@ ClockChecker::ClockChecker(double mismatch_s, std::string imu_topic, std::string
     : mismatch_s_(mismatch_s), imu_topic_(std::move(imu_topic)),
       lidar_topic_(std::move(lidar_topic)) {}
 
-void ClockChecker::addImuStamp(double stamp_s) {
+ClockCheck ClockChecker::addImuStamp(double stamp_s) {
   have_imu_ = true;
   latest_imu_s_ = stamp_s;
+  return compare();
 }
 
 ClockCheck ClockChecker::addCloudStamp(double stamp_s) {
+  have_cloud_ = true;
+  latest_cloud_s_ = stamp_s;
+  return compare();
+}
+
+ClockCheck ClockChecker::compare() {
   ClockCheck check;
-  if (!have_imu_) {
-    last_ = check;
-    return check;
-  }
+  if (!have_imu_ || !have_cloud_) return last_ = check;
   check.decided = true;
-  check.offset_s = stamp_s - latest_imu_s_;
+  check.offset_s = latest_cloud_s_ - latest_imu_s_;
   check.mismatch = std::abs(check.offset_s) > mismatch_s_;
   if (check.mismatch) {
     char text[512];
@@ -71,12 +75,11 @@ ClockCheck ClockChecker::addCloudStamp(double stamp_s) {
                   "sensors stamp with different clocks, so no IMU data will ever cover the "
                   "scans. Fix: set time_source: receive (use arrival / bag record time), or "
                   "synchronise the sensor clocks (PTP) in the drivers.",
-                  lidar_topic_.c_str(), stamp_s, check.offset_s, imu_topic_.c_str(),
+                  lidar_topic_.c_str(), latest_cloud_s_, check.offset_s, imu_topic_.c_str(),
                   latest_imu_s_, mismatch_s_);
     check.message = text;
   }
-  last_ = check;
-  return check;
+  return last_ = check;
 }
 
 }  // namespace pointwise_lio::ros1

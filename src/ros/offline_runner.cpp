@@ -40,6 +40,7 @@ struct OfflineRunner::Impl {
   std::map<std::string, std::string> bag_topics;  // topic -> datatype
 
   void note(const std::string& warning);
+  void noteClock(const ClockCheck& check);
   void checkTopics(rosbag::Bag& bag);
   void collect(const core::ProcessOutput& out);
   void onImu(const rosbag::MessageInstance& m, ImuAdapter& imu, ClockChecker& clock,
@@ -115,6 +116,13 @@ void OfflineRunner::Impl::note(const std::string& warning) {
   }
 }
 
+void OfflineRunner::Impl::noteClock(const ClockCheck& check) {
+  if (check.mismatch && stats.clock_message.empty()) {
+    stats.clock_message = check.message;
+    if (!options.quiet) std::cerr << "error: " << check.message << "\n";
+  }
+}
+
 void OfflineRunner::Impl::checkTopics(rosbag::Bag& bag) {
   rosbag::View all(bag);
   for (const rosbag::ConnectionInfo* c : all.getConnections()) bag_topics[c->topic] = c->datatype;
@@ -160,7 +168,7 @@ void OfflineRunner::Impl::onImu(const rosbag::MessageInstance& m, ImuAdapter& im
     note("IMU sample refused: " + result.error);
     return;
   }
-  clock.addImuStamp(result.sample.t);
+  noteClock(clock.addImuStamp(result.sample.t));
   pipeline.addImu(result.sample);
   ++stats.imu_samples;
 }
@@ -185,11 +193,7 @@ void OfflineRunner::Impl::onCloud(const rosbag::MessageInstance& m, CloudAdapter
     return;
   }
   if (result.decision_changed) stats.cloud_decision = result.decision.summary();
-  const ClockCheck check = clock.addCloudStamp(result.scan.stamp);
-  if (check.mismatch && stats.clock_message.empty()) {
-    stats.clock_message = check.message;
-    if (!options.quiet) std::cerr << "error: " << check.message << "\n";
-  }
+  noteClock(clock.addCloudStamp(result.scan.stamp));
   ++stats.scans;
   stats.points += result.scan.points.size();
   pipeline.addScan(result.scan);

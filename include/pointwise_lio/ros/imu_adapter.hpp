@@ -39,21 +39,25 @@ struct ClockCheck {
   std::string message;    ///< plain-language diagnosis with the fix, set when mismatch
 };
 
-/// Compares the header stamps of the two streams; feed both, then read check().
+/// Compares the stamps of the two streams (latest LiDAR vs latest IMU), whichever arrives
+/// first; each add returns the check once both streams were seen.
 class ClockChecker {
  public:
   ClockChecker(double mismatch_s, std::string imu_topic, std::string lidar_topic);
-  void addImuStamp(double stamp_s);
-  /// Returns the check for this scan against the latest IMU stamp.
+  ClockCheck addImuStamp(double stamp_s);
   ClockCheck addCloudStamp(double stamp_s);
   const ClockCheck& last() const { return last_; }
 
  private:
+  ClockCheck compare();
+
   double mismatch_s_;
   std::string imu_topic_;
   std::string lidar_topic_;
   bool have_imu_ = false;
+  bool have_cloud_ = false;
   double latest_imu_s_ = 0.0;
+  double latest_cloud_s_ = 0.0;
   ClockCheck last_;
 };
 

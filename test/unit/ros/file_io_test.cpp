@@ -1,0 +1,111 @@
+// TUM and PCD writers: round trips (PCL loads the PCD), atomic replacement, clear errors.
+#include "pointwise_lio/ros/file_io.hpp"
+
+#include <dirent.h>
+#include <gtest/gtest.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
+
+#include <Eigen/Geometry>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+namespace pointwise_lio::ros1 {
+namespace {
+
+std::string tempDir(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "/pwlio_file_io_" + name;
+  makeDirectories(dir);
+  return dir;
+}
+
+std::vector<std::string> listDir(const std::string& dir) {
+  std::vector<std::string> names;
+  if (DIR* d = opendir(dir.c_str())) {
+    while (const dirent* e = readdir(d)) {
+      const std::string name = e->d_name;
+      if (name != "." && name != "..") names.push_back(name);
+    }
+    closedir(d);
+  }
+  return names;
+}
+
+TEST(FileIo, TumRoundTrip) {
+  std::vector<core::Odometry> poses;
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 500; ++i) {
+    core::Odometry o;
+    o.t = 1588075038.0 + i * 0.005;
+    o.p_world_imu = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 100.0;
+    o.q_world_imu = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized();
+    poses.push_back(o);
+  }
+  const std::string path = tempDir("tum") + "/trajectory.tum";
+  writeTum(path, poses);
+  std::ifstream in(path);
+  std::string line;
+  std::size_t n = 0;
+  while (std::getline(in, line)) {
+    std::istringstream fields(line);
+    double t, x, y, z, qx, qy, qz, qw;
+    ASSERT_TRUE(fields >> t >> x >> y >> z >> qx >> qy >> qz >> qw) << line;
+    const auto& o = poses[n++];
+    EXPECT_NEAR(t, o.t, 1e-6);  // 9 decimals, but double at 1.6e9 s holds ~0.2 us
+    EXPECT_NEAR(x, o.p_world_imu.x(), 1e-6);
+    EXPECT_NEAR(z, o.p_world_imu.z(), 1e-6);
+    const Eigen::Quaterniond q(qw, qx, qy, qz);
+    EXPECT_NEAR(std::abs(q.dot(o.q_world_imu)), 1.0, 1e-8);
+  }
+  EXPECT_EQ(n, poses.size());
+}
+
+TEST(FileIo, PcdLoadsInPcl) {
+  std::vector<Eigen::Vector3f> points;
+  for (int i = 0; i < 1234; ++i) points.emplace_back(0.5f * i, -0.25f * i, 1e-3f * i * i);
+  const std::string path = tempDir("pcd") + "/map.pcd";
+  writePcd(path, points);
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  ASSERT_EQ(pcl::io::loadPCDFile(path, cloud), 0);
+  ASSERT_EQ(cloud.size(), points.size());
+  EXPECT_EQ(cloud.width, points.size());
+  EXPECT_EQ(cloud.height, 1u);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    ASSERT_EQ(cloud[i].getVector3fMap(), points[i]) << i;
+  }
+  // An empty map is still a valid file.
+  writePcd(path, {});
+  ASSERT_EQ(pcl::io::loadPCDFile(path, cloud), 0);
+  EXPECT_EQ(cloud.size(), 0u);
+}
+
+TEST(FileIo, AtomicReplaceLeavesNoTemporaryFiles) {
+  const std::string dir = tempDir("atomic");
+  const std::string path = dir + "/stats.json";
+  writeTextFile(path, "old");
+  writeTextFile(path, "{\"new\": true}\n");
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str(), "{\"new\": true}\n");
+  EXPECT_EQ(listDir(dir), std::vector<std::string>{"stats.json"});
+}
+
+TEST(FileIo, ErrorsNameThePath) {
+  try {
+    writeTum("/nonexistent_dir_pwlio/trajectory.tum", {});
+    FAIL() << "expected an exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent_dir_pwlio/trajectory.tum"),
+              std::string::npos);
+  }
+  const std::string dir = tempDir("notdir");
+  writeTextFile(dir + "/file", "x");
+  EXPECT_THROW(makeDirectories(dir + "/file"), std::runtime_error);
+  EXPECT_NO_THROW(makeDirectories(dir + "/a/b/c"));
+}
+
+}  // namespace
+}  // namespace pointwise_lio::ros1
