@@ -1,5 +1,7 @@
 #include "pointwise_lio/core/initializer.hpp"
 
+#include "pointwise_lio/core/so3.hpp"
+
 #include <Eigen/Geometry>
 #include <cmath>
 #include <sstream>
@@ -35,6 +37,21 @@ std::string fmt(double value) {
   o.precision(4);
   o << value;
   return o.str();
+}
+
+// Mean specific force expressed in the frame of the last sample: each reading is rotated by
+// the gyro-integrated rotation from its time to the end of the window, so that the sensor's
+// own rotation during a moving start does not smear the gravity direction.
+Eigen::Vector3d meanForceInLastFrame(const std::vector<ImuSample>& window) {
+  Eigen::Matrix3d R_last_k = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d sum = window.back().accel_imu;
+  for (std::size_t k = window.size() - 1; k-- > 0;) {
+    const double dt = window[k + 1].t - window[k].t;
+    const Eigen::Vector3d w = 0.5 * (window[k].gyro_imu + window[k + 1].gyro_imu);
+    R_last_k = R_last_k * so3::Exp(-w * dt);  // R_last_k = R_last_{k+1} R_{k+1}_k
+    sum += R_last_k * window[k].accel_imu;
+  }
+  return sum / static_cast<double>(window.size());
 }
 
 }  // namespace
@@ -128,8 +145,8 @@ void Initializer::tryInitialize() {
     set(idx::kVel, 0.01);
     set(idx::kBg, s.gyro_std / std::sqrt(n) + 1e-3);
   } else {
-    // Moving start: the window mean of the specific force still points roughly up.
-    state_.R_world_imu = gravityAlignedRotation(s.accel_mean);
+    // Moving start: the rotation-compensated mean specific force still points roughly up.
+    state_.R_world_imu = gravityAlignedRotation(meanForceInLastFrame(window_));
     state_.omega_imu = last.gyro_imu;
     state_.acc_imu = last.accel_imu * scale;
     set(idx::kRot, 0.2);

@@ -1,0 +1,130 @@
+// Initialisation: static alignment and gyro bias on the real EuRoC IMU, accelerometer unit
+// detection on the real x-IMU log, moving start, and clear failure reasons.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "pointwise_lio/core/initializer.hpp"
+#include "pointwise_lio/core/so3.hpp"
+#include "real_data.hpp"
+#include "test_helpers.hpp"
+#include "synthetic_world.hpp"
+
+namespace pointwise_lio::core {
+namespace {
+
+ImuSample sample(double t, const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel) {
+  ImuSample s;
+  s.t = t;
+  s.gyro_imu = gyro;
+  s.accel_imu = accel;
+  return s;
+}
+
+TEST(Initializer, GravityAlignedRotationHasZeroYawAndMapsForceUp) {
+  std::mt19937 rng(9);
+  for (int i = 0; i < 50; ++i) {
+    const Eigen::Vector3d f = test::randomVector(rng, 5.0);
+    const Eigen::Matrix3d R = gravityAlignedRotation(f);
+    EXPECT_LT((R * f.normalized() - Eigen::Vector3d::UnitZ()).norm(), 1e-9);
+    EXPECT_NEAR(std::atan2(R(1, 0), R(0, 0)), 0.0, 1e-9);
+  }
+}
+
+// EuRoC MH_01 starts at rest: tolerance 4e-3 rad/s per gyro-bias axis against the ground truth
+// bias, 1 degree on the gravity direction (the accelerometer bias alone tilts it by ~0.6 deg).
+TEST(Initializer, StaticInitOnRealEurocImuMatchesGroundTruth) {
+  const std::string dir = test::realDataDir() + "/imu/euroc_mh01";
+  const auto imu = test::readCsv(dir + "/imu0.csv");
+  const auto gt = test::readCsv(dir + "/gt0.csv");
+  if (imu.empty() || gt.empty()) GTEST_SKIP() << "EuRoC IMU data not found under " << dir;
+  ImuConfig imu_config;  // accel_unit auto
+  InitConfig init_config;
+  init_config.static_duration_s = 1.0;
+  Initializer init(imu_config, init_config);
+  std::size_t i = 0;
+  for (; i < imu.size() && !init.initialized(); ++i) {
+    const auto& r = imu[i];
+    init.addSample(sample(r[0] * 1e-9, {r[1], r[2], r[3]}, {r[4], r[5], r[6]}));
+  }
+  ASSERT_TRUE(init.initialized()) << init.status().message;
+  EXPECT_TRUE(init.status().static_start) << init.status().message;
+  EXPECT_EQ(init.status().accel_unit, "m/s^2");
+  const Eigen::Vector3d bg_gt(gt[0][11], gt[0][12], gt[0][13]);
+  EXPECT_LT((init.state().bg - bg_gt).cwiseAbs().maxCoeff(), 4e-3)
+      << "estimated " << init.state().bg.transpose() << " truth " << bg_gt.transpose();
+  const Eigen::Quaterniond q_gt(gt[0][4], gt[0][5], gt[0][6], gt[0][7]);
+  const Eigen::Vector3d up_imu_gt = q_gt.toRotationMatrix().transpose() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d up_imu_est = init.state().R_world_imu.transpose() * Eigen::Vector3d::UnitZ();
+  const double angle = std::acos(std::clamp(up_imu_gt.dot(up_imu_est), -1.0, 1.0));
+  EXPECT_LT(angle, M_PI / 180.0) << "gravity direction error " << angle * 180 / M_PI << " deg";
+}
+
+TEST(Initializer, DetectsAccelUnitOnRealXimuLog) {
+  const std::string path = test::realDataDir() + "/imu/ximu/sensor_data.csv";
+  const auto rows = test::readCsv(path);
+  if (rows.empty()) GTEST_SKIP() << "x-IMU log not found: " << path;
+  for (double factor : {1.0, 9.81}) {  // as logged (g), and converted to m/s^2
+    Initializer init(ImuConfig{}, InitConfig{});
+    for (std::size_t i = 0; i < rows.size() && !init.initialized(); ++i) {
+      const auto& r = rows[i];
+      const Eigen::Vector3d gyro = Eigen::Vector3d(r[1], r[2], r[3]) * M_PI / 180.0;
+      init.addSample(sample(r[0], gyro, Eigen::Vector3d(r[4], r[5], r[6]) * factor));
+    }
+    ASSERT_TRUE(init.initialized()) << init.status().message;
+    EXPECT_EQ(init.status().accel_unit, factor == 1.0 ? "g" : "m/s^2");
+    EXPECT_NEAR(init.status().accel_scale, factor == 1.0 ? 9.81 : 1.0, 1e-12);
+    EXPECT_NEAR((init.state().acc_imu).norm(), 9.81, 0.15);
+  }
+}
+
+TEST(Initializer, WrongFixedUnitFailsWithReason) {
+  ImuConfig imu_config;
+  imu_config.accel_unit = "m/s^2";
+  Initializer init(imu_config, InitConfig{});
+  for (int i = 0; i < 300; ++i) init.addSample(sample(i * 0.005, {0, 0, 0}, {0, 0, 1.0}));
+  EXPECT_FALSE(init.initialized());
+  EXPECT_EQ(init.status().state, InitState::kFailed);
+  EXPECT_NE(init.status().message.find("wrong unit"), std::string::npos) << init.status().message;
+}
+
+TEST(Initializer, MovingStartRefusedOrAcceptedAsConfigured) {
+  test::SyntheticConfig sc;
+  sc.static_s = -2.0;  // moving from the first sample
+  sc.motion_scale = 3.0;
+  const std::vector<ImuSample> imu = test::makeImu(sc);
+  InitConfig no_moving;
+  no_moving.allow_moving_start = false;
+  Initializer refuse(ImuConfig{}, no_moving);
+  for (std::size_t k = 0; k < 120; ++k) refuse.addSample(imu[k]);  // one 0.5 s window
+  EXPECT_FALSE(refuse.initialized());
+  EXPECT_NE(refuse.status().message.find("not static"), std::string::npos)
+      << refuse.status().message;
+
+  Initializer accept(ImuConfig{}, InitConfig{});
+  std::size_t i = 0;
+  while (i < imu.size() && !accept.addSample(imu[i])) ++i;
+  ASSERT_TRUE(accept.initialized()) << accept.status().message;
+  EXPECT_FALSE(accept.status().static_start);
+  // Roll and pitch within the wider initial covariance (2 sigma).
+  const Eigen::Matrix3d R_true = test::truePose(sc, imu[i].t - sc.t0).R_world_imu;
+  const Eigen::Vector3d up_err = R_true.transpose() * Eigen::Vector3d::UnitZ() -
+                                 accept.state().R_world_imu.transpose() * Eigen::Vector3d::UnitZ();
+  EXPECT_LT(up_err.norm(), 2.0 * std::sqrt(accept.covariance()(0, 0)));
+  EXPECT_GT(accept.covariance()(idx::kVel, idx::kVel), 0.5);
+}
+
+TEST(Initializer, DetectAccelUnitBands) {
+  std::string unit;
+  double scale = 0;
+  EXPECT_TRUE(detectAccelUnit(1.0, 9.81, unit, scale));
+  EXPECT_EQ(unit, "g");
+  EXPECT_TRUE(detectAccelUnit(9.6, 9.81, unit, scale));
+  EXPECT_EQ(unit, "m/s^2");
+  EXPECT_FALSE(detectAccelUnit(3.0, 9.81, unit, scale));
+  EXPECT_FALSE(detectAccelUnit(0.0, 9.81, unit, scale));
+}
+
+}  // namespace
+}  // namespace pointwise_lio::core
