@@ -2,10 +2,11 @@
 //
 // Nodes live in one arena (indices, free list). Every node keeps the counts and the bounding box
 // of the live points of its sub-tree, so that searches and box deletes prune on boxes alone; the
-// split axis only steers where an insert goes, correctness never depends on it. Deletion is lazy:
-// a point is flagged, a whole sub-tree inside a delete box gets one tag that is pushed down to
-// the children only when an insert walks through it. A sub-tree whose balance or deleted fraction
-// crosses the alpha thresholds is rebuilt from its live points, which removes deleted nodes.
+// split axis only steers where an insert goes, correctness never depends on it (which is what
+// lets voxel thinning move a point in place). Deletion is lazy: a point is flagged, a whole
+// sub-tree inside a delete box gets one tag that is pushed down to the children only when an
+// insert walks through it. A sub-tree whose balance or deleted fraction crosses the alpha
+// thresholds is rebuilt from its live points, which removes deleted nodes. See docs/KDTREE.md.
 #include "pointwise_lio/core/ikd_tree.hpp"
 
 #include <algorithm>
@@ -452,7 +453,7 @@ void IkdTree::knn(const Eigen::Vector3f& query, int k, float max_distance_m,
   const float max_d2 =
       std::min(max_distance_m * max_distance_m, std::numeric_limits<float>::max());
   if (impl_->boxDistance(impl_->root, query) > max_d2) return;
-  out.reserve(static_cast<std::size_t>(k));
+  out.reserve(std::min(static_cast<std::size_t>(k), size()));
   Impl::KnnQuery search{query, static_cast<std::size_t>(k), max_d2, &out};
   impl_->knn(impl_->root, search);
 }
