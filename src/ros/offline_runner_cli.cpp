@@ -133,6 +133,12 @@ std::string statsSummary(const RunnerStats& s, const std::string& output_dir) {
 }
 
 int runBagMain(int argc, const char* const* argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "-h" || std::string(argv[i]) == "--help") {
+      std::cout << runnerUsage();
+      return 0;
+    }
+  }
   RunnerOptions options;
   try {
     options = parseRunnerArgs(argc, argv);
