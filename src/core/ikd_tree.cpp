@@ -346,6 +346,36 @@ struct IkdTree::Impl {
     return true;
   }
 
+  // Recounts sub-tree i from scratch and compares with its stored counts and live box. Tagged
+  // sub-trees count as all deleted (their children are stale by design).
+  bool consistent(std::int32_t i, std::uint32_t& size, std::uint32_t& dead, Eigen::Vector3f& lo,
+                  Eigen::Vector3f& hi, bool tagged) const {
+    size = dead = 0;
+    lo.setConstant(kInf);
+    hi.setConstant(-kInf);
+    if (i == kNone) return true;
+    const Node& n = nodes[i];
+    tagged = tagged || n.subtree_deleted;
+    std::uint32_t ls, ld, rs, rd;
+    Eigen::Vector3f llo, lhi, rlo, rhi;
+    if (!consistent(n.left, ls, ld, llo, lhi, tagged) ||
+        !consistent(n.right, rs, rd, rlo, rhi, tagged))
+      return false;
+    const bool dead_here = tagged || n.point_deleted;
+    size = 1 + ls + rs;
+    dead = (dead_here ? 1 : 0) + ld + rd;
+    lo = llo.cwiseMin(rlo);
+    hi = lhi.cwiseMax(rhi);
+    if (!dead_here) {
+      lo = lo.cwiseMin(n.point);
+      hi = hi.cwiseMax(n.point);
+    }
+    if (tagged && !n.subtree_deleted) return true;  // below a tag: stale fields are allowed
+    const bool empty = dead == size;
+    return n.size == size && n.deleted == dead &&
+           (empty ? n.box_min.x() == kInf : (n.box_min == lo && n.box_max == hi));
+  }
+
   // k-nearest search state: results nearest first; `worst` is the pruning bound, max_d2 until
   // k points are found, then the k-th squared distance.
   struct KnnQuery {
@@ -465,6 +495,12 @@ std::size_t IkdTree::memoryBytes() const {
   return sizeof(Impl) + impl_->nodes.capacity() * sizeof(Impl::Node) +
          (impl_->free_list.capacity() + impl_->path.capacity()) * sizeof(std::int32_t) +
          impl_->scratch.capacity() * sizeof(Eigen::Vector3f);
+}
+
+bool IkdTree::checkInvariants() const {
+  std::uint32_t size, dead;
+  Eigen::Vector3f lo, hi;
+  return impl_->consistent(impl_->root, size, dead, lo, hi, false);
 }
 
 std::vector<Eigen::Vector3f> IkdTree::points() const {

@@ -64,6 +64,8 @@ class IkdTree {
   std::size_t rebuildCount() const;   ///< partial rebuilds done so far
   std::size_t memoryBytes() const;    ///< heap held by the tree (node arena and scratch)
   std::vector<Eigen::Vector3f> points() const;  ///< all live points
+  /// Test aid, O(n): recounts every sub-tree and checks the stored counts and live boxes.
+  bool checkInvariants() const;
   void clear();
   const IkdTreeConfig& config() const;
 

@@ -143,6 +143,7 @@ TEST_P(DistributionTest, KnnMatchesBruteForceAfterInsertsDeletesAndRebuilds) {
     ASSERT_EQ(tree.size(), all.size());
   }
   EXPECT_GT(tree.rebuildCount(), rebuilds_before) << "deletes should trigger rebuilds";
+  EXPECT_TRUE(tree.checkInvariants());
   expectKnnMatches(tree, all, rng, 30.0f);
   auto live = tree.points();
   EXPECT_EQ(live.size(), all.size());
@@ -154,6 +155,73 @@ std::string cloudName(const ::testing::TestParamInfo<int>& info) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Clouds, DistributionTest, ::testing::Values(0, 1, 2), cloudName);
+
+// Reference model of the map: a plain vector with the same voxel rule as IkdTree::insert.
+struct ReferenceMap {
+  float voxel = 0.0f;
+  Cloud pts;
+
+  Eigen::Vector3f key(const Eigen::Vector3f& p) const { return (p / voxel).array().floor(); }
+  bool insert(const Eigen::Vector3f& p) {  // true if p was stored
+    if (voxel <= 0.0f) {
+      pts.push_back(p);
+      return true;
+    }
+    const Eigen::Vector3f k = key(p), centre = (k.array() + 0.5f) * voxel;
+    const float d2 = (p - centre).squaredNorm();
+    for (const auto& q : pts)
+      if (key(q) == k && (q - centre).squaredNorm() <= d2) return false;
+    pts.erase(std::remove_if(pts.begin(), pts.end(), [&](const auto& q) { return key(q) == k; }),
+              pts.end());
+    pts.push_back(p);
+    return true;
+  }
+};
+
+// Random interleaving of every mutation against the reference model, with tiny rebuild
+// thresholds so that partial rebuilds, lazy tags and arena compaction all happen often.
+TEST(IkdTree, RandomOperationsMatchAReferenceModel) {
+  for (const float voxel : {0.0f, 0.7f}) {
+    std::mt19937 rng(voxel > 0 ? 77 : 78);
+    IkdTreeConfig config;
+    config.voxel_size_m = voxel;
+    config.min_rebuild_size = 4;
+    IkdTree tree(config);
+    ReferenceMap model{voxel, {}};
+    std::uniform_real_distribution<float> u(-12.0f, 12.0f), edge(0.5f, 8.0f);
+    std::uniform_int_distribution<int> op(0, 9);
+    bool compacted = false;
+    for (int step = 0; step < 400; ++step) {
+      const int what = op(rng);
+      const std::size_t bytes_before = tree.memoryBytes();
+      if (what < 6) {
+        const Cloud batch = randomCloud(1 + step % 150, 12.0f, rng);
+        std::size_t stored = 0;
+        for (const auto& p : batch) stored += model.insert(p);
+        EXPECT_EQ(tree.insert(batch), stored) << "step " << step;
+      } else {
+        Box3 box;
+        box.min = {u(rng), u(rng), u(rng)};
+        box.max = box.min + Eigen::Vector3f(edge(rng), edge(rng), edge(rng));
+        const bool outside = what == 9;
+        Cloud kept;
+        for (const auto& p : model.pts)
+          if (box.contains(p) == outside) kept.push_back(p);
+        const std::size_t expected = model.pts.size() - kept.size();
+        EXPECT_EQ(outside ? tree.deleteOutside(box) : tree.deleteBox(box), expected);
+        model.pts = kept;
+      }
+      compacted = compacted || tree.memoryBytes() < bytes_before;
+      ASSERT_EQ(tree.size(), model.pts.size()) << "step " << step;
+      ASSERT_TRUE(tree.checkInvariants()) << "step " << step;
+      ASSERT_GE(tree.nodeCount(), tree.size());
+      if (step % 20 == 0) expectKnnMatches(tree, model.pts, rng, 14.0f, 40);
+    }
+    expectKnnMatches(tree, model.pts, rng, 14.0f);
+    EXPECT_GT(tree.rebuildCount(), 50u);
+    EXPECT_TRUE(compacted) << "the arena was never compacted";
+  }
+}
 
 TEST(IkdTree, EmptyTreeAndDegenerateQueries) {
   IkdTree tree;
@@ -212,6 +280,7 @@ TEST(IkdTree, VoxelThinningKeepsOnePointPerVoxelNearestItsCentre) {
   box.max = {3.0f, 4.0f, 1.0f};
   const Cloud kept = filterOutside(live, box);
   EXPECT_EQ(tree.deleteBox(box), live.size() - kept.size());
+  EXPECT_TRUE(tree.checkInvariants());
   expectKnnMatches(tree, kept, rng, 5.0f);
 }
 
@@ -262,6 +331,7 @@ TEST(IkdTree, InsertIntoDeletedRegionsDoesNotResurrectPoints) {
   all.insert(all.end(), fresh.begin(), fresh.end());
   EXPECT_EQ(tree.size(), all.size());
   EXPECT_EQ(tree.points().size(), all.size());
+  EXPECT_TRUE(tree.checkInvariants());
   expectKnnMatches(tree, all, rng, 10.0f);
 }
 
@@ -299,6 +369,9 @@ TEST(IkdTree, MemoryStaysBoundedUnderMovingWindow) {
     window.max = centre + Eigen::Vector3f::Constant(half);
     tree.deleteOutside(window);
     ASSERT_GE(tree.nodeCount(), tree.size());
+    if (step % 50 == 0) {
+      ASSERT_TRUE(tree.checkInvariants()) << "step " << step;
+    }
     std::size_t& max_nodes = step < 150 ? max_nodes_early : max_nodes_late;
     std::size_t& max_bytes = step < 150 ? max_bytes_early : max_bytes_late;
     max_nodes = std::max(max_nodes, tree.nodeCount());
