@@ -18,6 +18,13 @@ function(pwlio_add_gtest name)
   else()
     catkin_add_gtest(${name} ${ARG_SOURCES} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     if(TARGET ${name})
+      # catkin_add_gtest links gtest but not its main(): add the gtest_main that catkin built
+      # from /usr/src/googletest (or the system one).
+      if(TARGET gtest_main)
+        target_link_libraries(${name} gtest_main)
+      elseif(TARGET GTest::gtest_main)
+        target_link_libraries(${name} GTest::gtest_main)
+      endif()
       target_link_libraries(${name} ${ARG_LIBS})
     endif()
   endif()
