@@ -103,9 +103,18 @@ void loadConfigs(ParamTree& tree, core::PipelineConfig& pipeline, InputConfig& i
   loadParams(tree, pipeline);
   loadParams(tree, input);
   input.validate();
+  // The preset fills the ranges not given explicitly; it is recorded in the tree as their
+  // origin, so the start-up listing says where the values came from.
   if (const ImuPreset* preset = findImuPreset(input.imu_input.preset)) {
-    if (!tree.has("imu/gyro_range")) pipeline.imu.gyro_range_rad_s = preset->gyro_range_rad_s;
-    if (!tree.has("imu/accel_range")) pipeline.imu.accel_range_m_s2 = preset->accel_range_m_s2;
+    const std::string origin = "imu_input/preset " + preset->name;
+    if (!tree.has("imu/gyro_range")) {
+      tree.setValue("imu/gyro_range", formatValue(preset->gyro_range_rad_s), origin);
+      tree.read("imu/gyro_range", pipeline.imu.gyro_range_rad_s);
+    }
+    if (!tree.has("imu/accel_range")) {
+      tree.setValue("imu/accel_range", formatValue(preset->accel_range_m_s2), origin);
+      tree.read("imu/accel_range", pipeline.imu.accel_range_m_s2);
+    }
   }
   pipeline.validate();
 }

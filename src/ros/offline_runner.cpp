@@ -102,11 +102,26 @@ OfflineRunner::OfflineRunner(RunnerOptions options) : impl_(new Impl) {
 
 OfflineRunner::~OfflineRunner() { delete impl_; }
 
+namespace {
+
+std::vector<ParamEntry> allEntries(const core::PipelineConfig& pipeline, const InputConfig& input) {
+  std::vector<ParamEntry> entries = listParams(pipeline);
+  const std::vector<ParamEntry> more = listParams(input);
+  entries.insert(entries.end(), more.begin(), more.end());
+  return entries;
+}
+
+}  // namespace
+
 std::string OfflineRunner::parameterListing() const {
-  std::vector<ParamEntry> entries = listParams(impl_->pipeline_config);
-  const std::vector<ParamEntry> input = listParams(impl_->input);
-  entries.insert(entries.end(), input.begin(), input.end());
-  return formatParams(entries, &impl_->tree);
+  return formatParams(allEntries(impl_->pipeline_config, impl_->input), &impl_->tree);
+}
+
+std::string OfflineRunner::parameterTable() const {
+  std::vector<ParamEntry> entries = allEntries(impl_->pipeline_config, impl_->input);
+  const std::vector<ParamEntry> node = listParams(impl_->node, "node/");  // used by the node only
+  entries.insert(entries.end(), node.begin(), node.end());
+  return formatParamsMarkdown(entries);
 }
 
 void OfflineRunner::Impl::note(const std::string& warning) {

@@ -44,10 +44,12 @@ std::string number(double value) {
 std::string runnerUsage() {
   return "usage: run_bag --bag FILE --config A.yaml [--config B.yaml ...] --output DIR\n"
          "               [--set name=value ...] [--quiet]\n"
+         "       run_bag [--config A.yaml ...] [--set name=value ...] --print-params [markdown]\n"
          "  Runs pointwise_lio on a bag as fast as the CPU allows (no ROS master) and writes\n"
          "  DIR/trajectory.tum (IMU frame in the world frame), DIR/map.pcd, DIR/stats.json.\n"
          "  Config files merge in order (later wins); --set overrides any parameter, e.g.\n"
-         "  --set imu/gyro_range=20 --set lidar/extrinsic_translation=[0,0,0.1]\n";
+         "  --set imu/gyro_range=20 --set lidar/extrinsic_translation=[0,0,0.1]\n"
+         "  --print-params lists every resolved parameter (units, meaning, origin) and exits.\n";
 }
 
 RunnerOptions parseRunnerArgs(int argc, const char* const* argv) {
@@ -68,12 +70,16 @@ RunnerOptions parseRunnerArgs(int argc, const char* const* argv) {
       options.overrides.push_back(value());
     } else if (arg == "--quiet") {
       options.quiet = true;
+    } else if (arg == "--print-params") {
+      options.print_params = "text";
+      if (i + 1 < argc && std::string(argv[i + 1]) == "markdown") options.print_params = argv[++i];
     } else if (arg == "-h" || arg == "--help") {
       throw std::invalid_argument(runnerUsage());
     } else {
       throw std::invalid_argument("unknown argument '" + arg + "'\n" + runnerUsage());
     }
   }
+  if (!options.print_params.empty()) return options;
   if (options.bag_path.empty()) throw std::invalid_argument("--bag is required\n" + runnerUsage());
   if (options.output_dir.empty()) {
     throw std::invalid_argument("--output is required\n" + runnerUsage());
@@ -148,6 +154,11 @@ int runBagMain(int argc, const char* const* argv) {
   }
   try {
     OfflineRunner runner(options);
+    if (!options.print_params.empty()) {
+      std::cout << (options.print_params == "markdown" ? runner.parameterTable()
+                                                       : runner.parameterListing());
+      return 0;
+    }
     if (!options.quiet) std::cout << "resolved parameters:\n" << runner.parameterListing();
     const RunnerStats stats = runner.run();
     std::cout << statsSummary(stats, options.output_dir);

@@ -248,4 +248,13 @@ std::string formatParams(const std::vector<ParamEntry>& entries, const ParamTree
   return out.str();
 }
 
+std::string formatParamsMarkdown(const std::vector<ParamEntry>& entries) {
+  std::ostringstream out;
+  out << "| parameter | default | unit | meaning |\n|---|---|---|---|\n";
+  for (const auto& e : entries) {
+    out << "| `" << e.name << "` | `" << e.value << "` | " << e.unit << " | " << e.doc << " |\n";
+  }
+  return out.str();
+}
+
 }  // namespace pointwise_lio::ros1

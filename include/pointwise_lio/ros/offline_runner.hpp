@@ -15,6 +15,9 @@ struct RunnerOptions {
   std::vector<std::string> overrides;     ///< "name=value", applied after the files
   std::string output_dir;
   bool quiet = false;                     ///< no parameter listing / progress
+  /// "": run the bag; "text" or "markdown": print the resolved parameters and exit (no bag
+  /// needed), e.g. to check a config or to regenerate docs/PARAMETERS.md.
+  std::string print_params;
 };
 
 /// Parses `run_bag --bag FILE --config A.yaml [--config B.yaml ...] --output DIR [--set k=v ...]
@@ -59,6 +62,8 @@ class OfflineRunner {
   ~OfflineRunner();
   /// The resolved parameters, one per line.
   std::string parameterListing() const;
+  /// The same as a Markdown table: | parameter | value | unit | meaning |.
+  std::string parameterTable() const;
   /// Runs the bag and writes the outputs; throws std::runtime_error (missing topic with the
   /// topics present, unreadable bag, write failure).
   RunnerStats run();

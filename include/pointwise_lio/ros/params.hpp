@@ -146,5 +146,7 @@ std::vector<ParamEntry> listParams(Config config, const std::string& prefix = ""
 
 /// Multi-line "name = value unit  # doc [origin]" text; origin from `tree` when given.
 std::string formatParams(const std::vector<ParamEntry>& entries, const ParamTree* tree = nullptr);
+/// Markdown table | parameter | value | unit | meaning |.
+std::string formatParamsMarkdown(const std::vector<ParamEntry>& entries);
 
 }  // namespace pointwise_lio::ros1
