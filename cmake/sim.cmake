@@ -53,7 +53,9 @@ if(NOT PWLIO_CORE_ONLY)
     ${PROJECT_SOURCE_DIR}/test/unit/sim_ros/*_test.cpp)
   foreach(file ${PWLIO_SIM_ROS_TESTS})
     get_filename_component(stem ${file} NAME_WE)
-    pwlio_add_gtest(test_sim_ros_${stem} SOURCES ${file} LIBS ${PWLIO_SIM_ROS_LIBS})
+    # pointwise_lio_ros (cmake/ros.cmake, defined later) for its parameter loader.
+    pwlio_add_gtest(test_sim_ros_${stem} SOURCES ${file} LIBS ${PWLIO_SIM_ROS_LIBS}
+                    pointwise_lio_ros)
     pwlio_sim_gtest_main(test_sim_ros_${stem})
     if(TARGET test_sim_ros_${stem})
       target_include_directories(test_sim_ros_${stem} PRIVATE

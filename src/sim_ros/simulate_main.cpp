@@ -1,0 +1,151 @@
+// scripts/simulate: a simulated recording folder (data.bag, ground_truth.tum, meta.yaml,
+// pointwise_lio.yaml). `simulate --help` lists the options; docs/SIMULATOR.md explains them.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "bag_writer.hpp"
+#include "pointwise_lio/sim/recording_files.hpp"
+#include "pointwise_lio/sim/simulator.hpp"
+
+namespace {
+
+namespace sim = pointwise_lio::sim;
+
+struct Options {
+  sim::SimConfig config;
+  sim::BagOptions bag;
+  std::string output;
+  bool write_bag = true;
+};
+
+const char* kUsage =
+    "usage: simulate --scene campus|warehouse|corridor --trajectory "
+    "handheld|legged|drone|aggressive|loop\n"
+    "         --lidar ouster_os1_64|ouster_os1_128|velodyne_vlp16|livox_avia|livox_mid360|"
+    "hesai_xt32\n"
+    "         --duration S --seed N --output DIR [options]\n"
+    "options: --moving-start  --static-start S  --imu-rate HZ  --accel-in-g  --gyro-range R\n"
+    "         --accel-range R  --gyro-noise S  --accel-noise S  --gyro-bias-walk S\n"
+    "         --accel-bias-walk S  --gyro-bias-initial S  --accel-bias-initial S\n"
+    "         --imu-jitter S  --imu-dropout P  --noise-free  --range-noise M  --dropout P\n"
+    "         --columns N (Ouster)  --extrinsic x,y,z,qx,qy,qz,qw  --time-offset S\n"
+    "         --start-time S  --livox-custom-msg  --livox-driver 1|2  --no-time-field\n"
+    "         --compression none|bz2|lz4  --no-bag\n";
+
+double number(const std::string& flag, const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0') throw std::invalid_argument(flag + ": not a number: " + text);
+  return v;
+}
+
+void parseExtrinsic(const std::string& text, sim::SimConfig& c) {
+  std::stringstream ss(text);
+  double v[7];
+  std::string item;
+  for (double& x : v) {
+    if (!std::getline(ss, item, ',')) throw std::invalid_argument("--extrinsic: 7 values");
+    x = number("--extrinsic", item);
+  }
+  c.use_model_extrinsic = false;
+  c.p_imu_lidar = Eigen::Vector3d(v[0], v[1], v[2]);
+  c.q_imu_lidar = Eigen::Quaterniond(v[6], v[3], v[4], v[5]).normalized();
+}
+
+using Setter = std::function<void(Options&, const std::string&)>;
+
+const std::map<std::string, Setter>& valueFlags() {
+  static const std::map<std::string, Setter> flags = {
+      {"--scene", [](Options& o, const std::string& v) { o.config.scene = v; }},
+      {"--trajectory", [](Options& o, const std::string& v) { o.config.trajectory = v; }},
+      {"--lidar", [](Options& o, const std::string& v) { o.config.lidar = v; }},
+      {"--duration", [](Options& o, const std::string& v) { o.config.duration_s = number("--duration", v); }},
+      {"--seed", [](Options& o, const std::string& v) { o.config.seed = std::stoull(v); }},
+      {"--output", [](Options& o, const std::string& v) { o.output = v; }},
+      {"--static-start", [](Options& o, const std::string& v) { o.config.static_start_s = number("--static-start", v); }},
+      {"--imu-rate", [](Options& o, const std::string& v) { o.config.imu_rate_hz = number("--imu-rate", v); }},
+      {"--gyro-range", [](Options& o, const std::string& v) { o.config.gyro_range_rad_s = number("--gyro-range", v); }},
+      {"--accel-range", [](Options& o, const std::string& v) { o.config.accel_range_m_s2 = number("--accel-range", v); }},
+      {"--gyro-noise", [](Options& o, const std::string& v) { o.config.gyro_noise_rad_s = number("--gyro-noise", v); }},
+      {"--accel-noise", [](Options& o, const std::string& v) { o.config.accel_noise_m_s2 = number("--accel-noise", v); }},
+      {"--gyro-bias-walk", [](Options& o, const std::string& v) { o.config.gyro_bias_walk = number("--gyro-bias-walk", v); }},
+      {"--accel-bias-walk", [](Options& o, const std::string& v) { o.config.accel_bias_walk = number("--accel-bias-walk", v); }},
+      {"--gyro-bias-initial", [](Options& o, const std::string& v) { o.config.gyro_bias_initial = number("--gyro-bias-initial", v); }},
+      {"--accel-bias-initial", [](Options& o, const std::string& v) { o.config.accel_bias_initial = number("--accel-bias-initial", v); }},
+      {"--imu-jitter", [](Options& o, const std::string& v) { o.config.imu_time_jitter_s = number("--imu-jitter", v); }},
+      {"--imu-dropout", [](Options& o, const std::string& v) { o.config.imu_dropout_probability = number("--imu-dropout", v); }},
+      {"--range-noise", [](Options& o, const std::string& v) { o.config.range_noise_m = number("--range-noise", v); }},
+      {"--dropout", [](Options& o, const std::string& v) { o.config.dropout_probability = number("--dropout", v); }},
+      {"--columns", [](Options& o, const std::string& v) { o.config.lidar_columns = static_cast<int>(number("--columns", v)); }},
+      {"--extrinsic", [](Options& o, const std::string& v) { parseExtrinsic(v, o.config); }},
+      {"--time-offset", [](Options& o, const std::string& v) { o.config.lidar_time_offset_s = number("--time-offset", v); }},
+      {"--start-time", [](Options& o, const std::string& v) { o.config.start_time_s = number("--start-time", v); }},
+      {"--livox-driver", [](Options& o, const std::string& v) { o.bag.livox_driver = static_cast<int>(number("--livox-driver", v)); }},
+      {"--compression", [](Options& o, const std::string& v) { o.bag.compression = v; }},
+  };
+  return flags;
+}
+
+void parseSwitch(const std::string& flag, Options& o) {
+  if (flag == "--moving-start") o.config.moving_start = true;
+  else if (flag == "--accel-in-g") o.config.accel_in_g = true;
+  else if (flag == "--noise-free") o.config.noise_free = true;
+  else if (flag == "--livox-custom-msg") o.bag.livox_custom_msg = true;
+  else if (flag == "--no-time-field") o.bag.time_field = false;
+  else if (flag == "--no-bag") o.write_bag = false;
+  else throw std::invalid_argument("unknown option " + flag + "\n" + kUsage);
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "-h" || flag == "--help") {
+      std::cout << kUsage;
+      std::exit(0);
+    }
+    const auto it = valueFlags().find(flag);
+    if (it == valueFlags().end()) {
+      parseSwitch(flag, o);
+      continue;
+    }
+    if (i + 1 >= argc) throw std::invalid_argument(flag + ": needs a value");
+    it->second(o, argv[++i]);
+  }
+  if (o.output.empty()) throw std::invalid_argument(std::string("--output: required\n") + kUsage);
+  return o;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const Options o = parse(argc, argv);
+    std::filesystem::create_directories(o.output);
+    const sim::Recording rec = sim::simulate(o.config);
+    const std::filesystem::path dir(o.output);
+    sim::BagDescription bag;
+    if (o.write_bag) bag = sim::writeBag((dir / "data.bag").string(), rec, o.bag);
+    sim::writeGroundTruthTum((dir / "ground_truth.tum").string(), rec);
+    sim::writeMetaYaml((dir / "meta.yaml").string(), rec, bag);
+    sim::writeOdometryYaml((dir / "pointwise_lio.yaml").string(), rec, bag);
+    size_t points = 0;
+    for (const auto& s : rec.scans) points += s.points.size();
+    std::printf("simulate: %s/%s/%s %.1f s: %zu IMU samples, %zu scans, %zu points; simulated in "
+                "%.2f s, bag %.1f MB in %.2f s -> %s\n",
+                o.config.scene.c_str(), o.config.trajectory.c_str(), o.config.lidar.c_str(),
+                o.config.duration_s, rec.imu.size(), rec.scans.size(), points,
+                rec.generation_time_s, bag.bag_size_mb, bag.write_time_s, o.output.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "simulate: error: %s\n", e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,264 @@
+// Bag writer: the same seed gives the same bytes; bags open with rosbag C++ and Python; every
+// model's cloud has its driver's exact layout with times that match the recording; the IMU
+// has no orientation; pointwise_lio.yaml loads with the package's parameter loader.
+#include <gtest/gtest.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/PointCloud2.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+
+#include "../../../src/sim_ros/bag_writer.hpp"
+#include "pointwise_lio/core/config.hpp"
+#include "pointwise_lio/ros/input_config.hpp"
+#include "pointwise_lio/ros/livox_custom_msg.hpp"
+#include "pointwise_lio/ros/params.hpp"
+#include "pointwise_lio/sim/recording_files.hpp"
+
+namespace pointwise_lio::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path tempDir(const std::string& name) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("pwlio_sim_bag_" + name);
+  fs::create_directories(dir);
+  return dir;
+}
+
+SimConfig shortConfig(const std::string& lidar) {
+  SimConfig c;
+  c.lidar = lidar;
+  c.lidar_columns = lidar.rfind("ouster", 0) == 0 ? 512 : 0;
+  c.scene = "warehouse";
+  c.trajectory = "handheld";
+  c.static_start_s = 0.2;
+  c.duration_s = 0.8;
+  return c;
+}
+
+std::string bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(BagWriter, SameSeedSameBytes) {
+  const fs::path dir = tempDir("determinism");
+  BagOptions o;
+  o.compression = "bz2";
+  writeBag((dir / "a.bag").string(), simulate(shortConfig("velodyne_vlp16")), o);
+  writeBag((dir / "b.bag").string(), simulate(shortConfig("velodyne_vlp16")), o);
+  SimConfig other = shortConfig("velodyne_vlp16");
+  other.seed = 99;
+  writeBag((dir / "c.bag").string(), simulate(other), o);
+  EXPECT_GT(fs::file_size(dir / "a.bag"), 10000u);
+  EXPECT_EQ(bytes(dir / "a.bag"), bytes(dir / "b.bag"));
+  EXPECT_NE(bytes(dir / "a.bag"), bytes(dir / "c.bag"));
+  fs::remove_all(dir);
+}
+
+const sensor_msgs::PointField* field(const sensor_msgs::PointCloud2& c, const std::string& name) {
+  for (const auto& f : c.fields) {
+    if (f.name == name) return &f;
+  }
+  return nullptr;
+}
+
+template <class T>
+T read(const sensor_msgs::PointCloud2& c, size_t point, const std::string& name) {
+  const sensor_msgs::PointField* f = field(c, name);
+  T v;
+  std::memcpy(&v, &c.data[point * c.point_step + f->offset], sizeof(T));
+  return v;
+}
+
+struct Layout {
+  std::uint32_t point_step;
+  std::string time_field;
+  std::uint32_t time_offset;
+  std::uint8_t time_type;
+};
+
+class EveryCloudLayout : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryCloudLayout, DriverLayoutAndTimesMatchTheRecording) {
+  const std::map<std::string, Layout> layouts = {
+      {"ouster_os1_64", {48, "t", 20, sensor_msgs::PointField::UINT32}},
+      {"velodyne_vlp16", {22, "time", 18, sensor_msgs::PointField::FLOAT32}},
+      {"livox_mid360", {26, "timestamp", 18, sensor_msgs::PointField::FLOAT64}},
+      {"hesai_xt32", {32, "timestamp", 24, sensor_msgs::PointField::FLOAT64}}};
+  const Layout& want = layouts.at(GetParam());
+  const fs::path dir = tempDir(GetParam());
+  const Recording rec = simulate(shortConfig(GetParam()));
+  writeBag((dir / "data.bag").string(), rec, BagOptions());
+  rosbag::Bag bag((dir / "data.bag").string(), rosbag::bagmode::Read);
+  size_t scans = 0, imus = 0;
+  for (const rosbag::MessageInstance& m : rosbag::View(bag)) {
+    if (auto imu = m.instantiate<sensor_msgs::Imu>()) {
+      EXPECT_EQ(m.getTopic(), rec.lidar.imu_topic);
+      EXPECT_EQ(imu->orientation_covariance[0], -1.0);
+      EXPECT_EQ(imu->header.frame_id, rec.lidar.imu_frame);
+      EXPECT_NEAR(imu->header.stamp.toSec(), rec.imu[imus].t, 1e-6);
+      EXPECT_EQ(imu->angular_velocity.x, rec.imu[imus].gyro_imu.x());
+      ++imus;
+      continue;
+    }
+    auto cloud = m.instantiate<sensor_msgs::PointCloud2>();
+    ASSERT_TRUE(cloud) << m.getDataType();
+    EXPECT_EQ(m.getTopic(), rec.lidar.lidar_topic);
+    EXPECT_EQ(cloud->header.frame_id, rec.lidar.lidar_frame);
+    EXPECT_EQ(cloud->point_step, want.point_step);
+    const sensor_msgs::PointField* t = field(*cloud, want.time_field);
+    ASSERT_NE(t, nullptr);
+    EXPECT_EQ(t->offset, want.time_offset);
+    EXPECT_EQ(t->datatype, want.time_type);
+    const core::Scan& scan = rec.scans[scans];
+    EXPECT_NEAR(cloud->header.stamp.toSec(), scan.stamp, 1e-6);
+    EXPECT_GT(m.getTime().toSec(), scan.stamp) << "recorded after the sweep";
+    if (GetParam() == "ouster_os1_64") {
+      EXPECT_EQ(cloud->height, 64u);
+      EXPECT_EQ(cloud->width, 512u);
+      const size_t cell = rec.channels[scans].ring[0] * 512 + rec.channels[scans].column[0];
+      EXPECT_NEAR(read<std::uint32_t>(*cloud, cell, "t") * 1e-9, scan.points[0].t - scan.stamp, 2e-9);
+      EXPECT_EQ(read<float>(*cloud, cell, "x"), scan.points[0].p_lidar.x());
+    } else {
+      EXPECT_EQ(cloud->width, scan.points.size());
+      const size_t i = scan.points.size() / 2;
+      EXPECT_EQ(read<float>(*cloud, i, "y"), scan.points[i].p_lidar.y());
+      double time = 0.0;
+      if (want.time_type == sensor_msgs::PointField::FLOAT32) {
+        time = scan.stamp + read<float>(*cloud, i, want.time_field);
+      } else {
+        time = read<double>(*cloud, i, want.time_field) * (GetParam() == "livox_mid360" ? 1e-9 : 1.0);
+      }
+      EXPECT_NEAR(time, scan.points[i].t, 1e-6);
+    }
+    ++scans;
+  }
+  EXPECT_EQ(scans, rec.scans.size());
+  EXPECT_EQ(imus, rec.imu.size());
+  bag.close();
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(All, EveryCloudLayout,
+                         ::testing::Values("ouster_os1_64", "velodyne_vlp16", "livox_mid360",
+                                           "hesai_xt32"));
+
+TEST(BagWriter, LivoxCustomMsgAndNoTimeFieldOptions) {
+  const fs::path dir = tempDir("options");
+  BagOptions o;
+  o.livox_custom_msg = true;
+  const Recording avia = simulate(shortConfig("livox_avia"));
+  const BagDescription d = writeBag((dir / "avia.bag").string(), avia, o);
+  EXPECT_EQ(d.cloud_message_type, "livox_ros_driver/CustomMsg");
+  rosbag::Bag bag((dir / "avia.bag").string(), rosbag::bagmode::Read);
+  rosbag::View view(bag, rosbag::TopicQuery(avia.lidar.lidar_topic));
+  size_t k = 0;
+  for (const rosbag::MessageInstance& m : view) {
+    auto msg = m.instantiate<ros1::livox1::CustomMsg>();
+    ASSERT_TRUE(msg);
+    const core::Scan& scan = avia.scans[k++];
+    ASSERT_EQ(msg->point_num, scan.points.size());
+    const auto& last = msg->points.back();
+    EXPECT_NEAR((msg->timebase + last.offset_time) * 1e-9, scan.points.back().t, 2e-9);
+    EXPECT_EQ(last.z, scan.points.back().p_lidar.z());
+  }
+  EXPECT_EQ(k, avia.scans.size());
+  bag.close();
+  BagOptions no_time;
+  no_time.time_field = false;
+  EXPECT_EQ(writeBag((dir / "v.bag").string(), simulate(shortConfig("velodyne_vlp16")), no_time)
+                .time_field,
+            "none");
+  EXPECT_THROW(writeBag((dir / "x.bag").string(), avia, no_time), std::invalid_argument);
+  fs::remove_all(dir);
+}
+
+TEST(BagWriter, OpensWithPythonRosbag) {
+  const fs::path dir = tempDir("python");
+  BagOptions o;
+  o.livox_custom_msg = true;
+  o.livox_driver = 2;
+  const Recording rec = simulate(shortConfig("livox_mid360"));
+  writeBag((dir / "data.bag").string(), rec, o);
+  const std::string script =
+      "import rosbag,sys\n"
+      "b=rosbag.Bag(sys.argv[1])\n"
+      "n={}\n"
+      "for topic,msg,t in b.read_messages():\n"
+      "  n[msg._type]=n.get(msg._type,0)+1\n"
+      "  last=msg\n"
+      "print(n.get('livox_ros_driver2/CustomMsg',0), n.get('sensor_msgs/Imu',0))\n";
+  std::ofstream((dir / "read.py").string()) << script;
+  const std::string cmd = "/usr/bin/python3 " + (dir / "read.py").string() + " " +
+                          (dir / "data.bag").string() + " > " + (dir / "out.txt").string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << "python rosbag failed";
+  std::ifstream out((dir / "out.txt").string());
+  size_t clouds = 0, imus = 0;
+  out >> clouds >> imus;
+  EXPECT_EQ(clouds, rec.scans.size());
+  EXPECT_EQ(imus, rec.imu.size());
+  fs::remove_all(dir);
+}
+
+TEST(RecordingFiles, OdometryYamlLoadsWithTheParameterLoader) {
+  const fs::path dir = tempDir("yaml");
+  SimConfig c = shortConfig("livox_avia");
+  c.accel_in_g = true;
+  c.lidar_time_offset_s = 0.002;
+  c.lidar_enabled = false;
+  const Recording rec = simulate(c);
+  BagDescription bag;
+  writeOdometryYaml((dir / "pointwise_lio.yaml").string(), rec, bag);
+  writeMetaYaml((dir / "meta.yaml").string(), rec, bag);
+  ros1::ParamTree tree;
+  tree.mergeYamlFile((dir / "pointwise_lio.yaml").string());
+  core::PipelineConfig pipeline;
+  ros1::InputConfig input;
+  ros1::loadParams(tree, pipeline);
+  ros1::loadParams(tree, input);
+  EXPECT_NO_THROW(tree.requireNoUnknownKeys());
+  EXPECT_NO_THROW(pipeline.validate());
+  EXPECT_EQ(input.imu_topic, "/livox/imu");
+  EXPECT_EQ(input.lidar_topic, "/livox/lidar");
+  EXPECT_EQ(pipeline.imu.accel_unit, "g");
+  EXPECT_EQ(pipeline.imu.gyro_range_rad_s, c.gyro_range_rad_s);
+  EXPECT_EQ(pipeline.lidar.time_offset_s, -0.002);
+  EXPECT_EQ(pipeline.lidar.p_imu_lidar(), rec.p_imu_lidar);
+  EXPECT_LT((pipeline.lidar.R_imu_lidar() - rec.q_imu_lidar.toRotationMatrix()).norm(), 1e-15);
+  // meta.yaml is valid YAML for PyYAML (what rosparam and scripts use).
+  const std::string cmd = "/usr/bin/python3 -c \"import yaml,sys; m=yaml.safe_load(open(sys.argv[1]));"
+                          " assert m['imu']['accel_unit']=='g' and m['seed']==1, m\" " +
+                          (dir / "meta.yaml").string();
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+  fs::remove_all(dir);
+}
+
+TEST(RecordingFiles, GroundTruthTumHasOnePosePerImuSample) {
+  const fs::path dir = tempDir("tum");
+  SimConfig c = shortConfig("velodyne_vlp16");
+  c.lidar_enabled = false;
+  const Recording rec = simulate(c);
+  writeGroundTruthTum((dir / "gt.tum").string(), rec);
+  std::ifstream in((dir / "gt.tum").string());
+  double t, x, y, z, qx, qy, qz, qw;
+  size_t n = 0;
+  while (in >> t >> x >> y >> z >> qx >> qy >> qz >> qw) {
+    EXPECT_NEAR(t, rec.ground_truth[n].t, 1e-9);
+    EXPECT_NEAR(x, rec.ground_truth[n].p_world_imu.x(), 1e-9);
+    EXPECT_NEAR(qx * qx + qy * qy + qz * qz + qw * qw, 1.0, 1e-10);
+    ++n;
+  }
+  EXPECT_EQ(n, rec.ground_truth.size());
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace pointwise_lio::sim
