@@ -75,4 +75,18 @@ PointOutcome fusePoint(PointwiseEkf& filter, const IkdTree& map, const Extrinsic
   return PointOutcome::kFused;
 }
 
+bool voxelAlreadyCovered(const Eigen::Vector3f& p, const std::vector<Neighbor>& neighbors,
+                         double voxel_m) {
+  if (voxel_m <= 0.0 || neighbors.empty()) return false;
+  const float voxel = static_cast<float>(voxel_m);
+  const Eigen::Vector3f cell = (p / voxel).array().floor();
+  const Eigen::Vector3f centre = (cell.array() + 0.5f) * voxel;
+  const float own = (p - centre).squaredNorm();
+  for (const Neighbor& nb : neighbors) {
+    const Eigen::Vector3f nb_cell = (nb.point / voxel).array().floor();
+    if (nb_cell == cell && (nb.point - centre).squaredNorm() <= own) return true;
+  }
+  return false;
+}
+
 }  // namespace pointwise_lio::core

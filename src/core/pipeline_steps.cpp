@@ -69,7 +69,10 @@ void Pipeline::Impl::fusePointGroup(PendingScan& scan, ProcessOutput& out) {
     } else {
       ++r.points_mapped_only;
     }
-    scan.map_points.push_back(p_world.cast<float>());
+    r.points_world.push_back(p_world.cast<float>());
+    if (!voxelAlreadyCovered(r.points_world.back(), knn_scratch, config.map.tree.voxel_size_m)) {
+      scan.map_points.push_back(r.points_world.back());
+    }
   }
   const int every = config.odometry_every_n_points;
   if (every > 0 && points_since_odometry >= static_cast<std::size_t>(every)) {
@@ -88,8 +91,8 @@ void Pipeline::Impl::finishScan(PendingScan& scan, ProcessOutput& out) {
   r.saturated_gyro_channels = totals.saturated_gyro - scan.at_start.saturated_gyro;
   r.saturated_accel_channels = totals.saturated_accel - scan.at_start.saturated_accel;
   r.map_size = map.size();
-  r.points_world = std::move(scan.map_points);
   scan.map_points.clear();
+  scan.map_points.shrink_to_fit();
   r.cpu_ms += threadCpuMs() - cpu_start;
   out.scans.push_back(std::move(r));
 }

@@ -58,4 +58,10 @@ PointOutcome fusePoint(PointwiseEkf& filter, const IkdTree& map, const Extrinsic
                        const PointUpdateConfig& config, const Eigen::Vector3d& p_lidar,
                        std::vector<Neighbor>& scratch, Eigen::Vector3d& p_world);
 
+/// True when one of the neighbours already lies in the map voxel (edge voxel_m) of p and is at
+/// least as near its centre: inserting p would be thinned away anyway, so the caller can skip
+/// the insert (the map's own thinning stays the rule; this only saves tree work).
+bool voxelAlreadyCovered(const Eigen::Vector3f& p, const std::vector<Neighbor>& neighbors,
+                         double voxel_m);
+
 }  // namespace pointwise_lio::core

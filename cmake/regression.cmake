@@ -1,0 +1,10 @@
+# ROS-free regression tests: the Pipeline on simulated recordings, with accuracy thresholds.
+# Each test_regression_<name> runs in well under a minute of CPU.
+if(TARGET pointwise_lio_sim)
+  file(GLOB PWLIO_REGRESSION_TESTS CONFIGURE_DEPENDS
+    ${PROJECT_SOURCE_DIR}/test/regression/*_test.cpp)
+  foreach(file ${PWLIO_REGRESSION_TESTS})
+    get_filename_component(stem ${file} NAME_WE)
+    pwlio_add_gtest(test_regression_${stem} SOURCES ${file} LIBS pointwise_lio_sim)
+  endforeach()
+endif()

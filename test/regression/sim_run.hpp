@@ -1,0 +1,143 @@
+// Runs the Pipeline on a simulated recording the way a driver delivers data (IMU as it comes,
+// each scan once its last point is in the past) and scores it against the exact ground truth:
+// ATE (rms position error after the rigid SE(3) alignment of Horn/Umeyama, no scale) and NEES.
+#pragma once
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "pointwise_lio/core/pipeline.hpp"
+#include "pointwise_lio/core/so3.hpp"
+#include "pointwise_lio/sim/simulator.hpp"
+
+namespace pointwise_lio::regression {
+
+struct RunScore {
+  double ate_m = 0.0;               ///< rms after SE(3) alignment
+  double max_error_m = 0.0;         ///< max after alignment
+  double final_error_m = 0.0;       ///< end-point error without alignment
+  double mean_pose_nees = 0.0;      ///< mean 6-dof NEES of [rotation, position], unaligned
+  std::size_t odometry = 0;
+  std::size_t scans = 0;
+  std::size_t points_fused = 0;
+  std::size_t saturated_gyro = 0;
+  double cpu_ms_per_scan = 0.0;
+  double cpu_s_total = 0.0;
+};
+
+inline sim::GroundTruthPose groundTruthAt(const std::vector<sim::GroundTruthPose>& gt, double t) {
+  auto it = std::lower_bound(gt.begin(), gt.end(), t,
+                             [](const sim::GroundTruthPose& g, double v) { return g.t < v; });
+  if (it == gt.begin()) return gt.front();
+  if (it == gt.end()) return gt.back();
+  const sim::GroundTruthPose& b = *it;
+  const sim::GroundTruthPose& a = *(it - 1);
+  const double u = (t - a.t) / std::max(1e-12, b.t - a.t);
+  sim::GroundTruthPose out;
+  out.t = t;
+  out.p_world_imu = (1 - u) * a.p_world_imu + u * b.p_world_imu;
+  out.q_world_imu = a.q_world_imu.slerp(u, b.q_world_imu);
+  return out;
+}
+
+/// Rigid alignment (R, t) minimising sum |R est + t - gt|^2; returns the rms residual.
+inline double alignedRms(const std::vector<Eigen::Vector3d>& est,
+                         const std::vector<Eigen::Vector3d>& gt, double* max_error) {
+  const std::size_t n = est.size();
+  Eigen::Vector3d me = Eigen::Vector3d::Zero(), mg = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    me += est[i] / n;
+    mg += gt[i] / n;
+  }
+  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < n; ++i) S += (gt[i] - mg) * (est[i] - me).transpose();
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(S, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) D(2, 2) = -1;
+  const Eigen::Matrix3d R = svd.matrixU() * D * svd.matrixV().transpose();
+  const Eigen::Vector3d t = mg - R * me;
+  double sum = 0.0, worst = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double e = (R * est[i] + t - gt[i]).norm();
+    sum += e * e;
+    worst = std::max(worst, e);
+  }
+  if (max_error) *max_error = worst;
+  return std::sqrt(sum / std::max<std::size_t>(1, n));
+}
+
+/// `errors_out` (optional) receives (t, unaligned position error) per odometry.
+inline RunScore runPipeline(const sim::Recording& rec, const core::PipelineConfig& config,
+                            std::vector<std::pair<double, double>>* errors_out = nullptr) {
+  core::Pipeline pipeline(config);
+  std::vector<core::Odometry> odometry;
+  RunScore score;
+  auto collect = [&](core::ProcessOutput&& out) {
+    odometry.insert(odometry.end(), out.odometry.begin(), out.odometry.end());
+    for (const core::ScanReport& s : out.scans) {
+      ++score.scans;
+      score.points_fused += s.points_fused;
+      score.saturated_gyro += s.saturated_gyro_channels;
+      score.cpu_ms_per_scan += s.cpu_ms;
+    }
+  };
+  std::size_t next_scan = 0;
+  for (const core::ImuSample& s : rec.imu) {
+    pipeline.addImu(s);
+    while (next_scan < rec.scans.size() && !rec.scans[next_scan].points.empty() &&
+           rec.scans[next_scan].points.back().t <= s.t) {
+      pipeline.addScan(rec.scans[next_scan++]);
+    }
+    collect(pipeline.process());
+  }
+  while (next_scan < rec.scans.size()) pipeline.addScan(rec.scans[next_scan++]);
+  collect(pipeline.flush());
+  score.cpu_s_total = score.cpu_ms_per_scan * 1e-3;
+  score.cpu_ms_per_scan /= std::max<std::size_t>(1, score.scans);
+  score.odometry = odometry.size();
+  if (odometry.empty()) return score;
+  // The estimator's world is gravity-aligned at the first pose with zero yaw; express the
+  // ground truth in that frame via the first odometry instant for the unaligned figures.
+  const sim::GroundTruthPose g0 = groundTruthAt(rec.ground_truth, odometry.front().t);
+  const Eigen::Matrix3d R0 = g0.q_world_imu.toRotationMatrix();
+  const double yaw0 = std::atan2(R0(1, 0), R0(0, 0));
+  const Eigen::Matrix3d Ryaw = Eigen::AngleAxisd(-yaw0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  std::vector<Eigen::Vector3d> est, truth;
+  double nees_sum = 0.0;
+  for (const core::Odometry& o : odometry) {
+    const sim::GroundTruthPose g = groundTruthAt(rec.ground_truth, o.t);
+    const Eigen::Vector3d p_gt = Ryaw * (g.p_world_imu - g0.p_world_imu);
+    const Eigen::Matrix3d R_gt = Ryaw * g.q_world_imu.toRotationMatrix();
+    est.push_back(o.p_world_imu);
+    truth.push_back(p_gt);
+    if (errors_out) errors_out->emplace_back(o.t, (p_gt - o.p_world_imu).norm());
+    Eigen::Matrix<double, 6, 1> e;
+    e.head<3>() = core::so3::Log(R_gt * o.q_world_imu.toRotationMatrix().transpose());
+    e.tail<3>() = p_gt - o.p_world_imu;
+    nees_sum += e.dot(o.pose_covariance.ldlt().solve(e));
+  }
+  score.mean_pose_nees = nees_sum / odometry.size();
+  score.final_error_m = (est.back() - truth.back()).norm();
+  score.ate_m = alignedRms(est, truth, &score.max_error_m);
+  return score;
+}
+
+/// The estimator configuration matching a simulated recording's sensors (the extrinsic the
+/// simulator actually used, its clock offset, IMU ranges and units).
+inline core::PipelineConfig configFor(const sim::Recording& rec) {
+  const sim::SimConfig& sc = rec.config;
+  core::PipelineConfig c;
+  const Eigen::Matrix3d R = rec.q_imu_lidar.toRotationMatrix();
+  c.lidar.extrinsic_translation = {rec.p_imu_lidar.x(), rec.p_imu_lidar.y(), rec.p_imu_lidar.z()};
+  c.lidar.extrinsic_rotation = {R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1),
+                                R(1, 2), R(2, 0), R(2, 1), R(2, 2)};
+  c.lidar.time_offset_s = -sc.lidar_time_offset_s;
+  c.imu.gyro_range_rad_s = sc.gyro_range_rad_s;
+  c.imu.accel_range_m_s2 = sc.accel_range_m_s2;
+  c.imu.accel_unit = sc.accel_in_g ? "g" : "m/s^2";
+  return c;
+}
+
+}  // namespace pointwise_lio::regression
