@@ -48,3 +48,17 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(test_ros_file_io_test ${PCL_LIBRARIES})
   endif()
 endif()
+
+# Benchmarks of the adapters (print figures; not tests).
+if(PWLIO_BENCHMARKS)
+  file(GLOB PWLIO_ROS_BENCHES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/benchmark/ros/*.cpp)
+  foreach(file ${PWLIO_ROS_BENCHES})
+    get_filename_component(stem ${file} NAME_WE)
+    string(REGEX REPLACE "_bench$" "" name ${stem})
+    add_executable(bench_${name} ${file})
+    target_link_libraries(bench_${name} PRIVATE pointwise_lio_ros)
+    set_target_properties(bench_${name} PROPERTIES
+      RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+    pwlio_target_warnings(bench_${name})
+  endforeach()
+endif()

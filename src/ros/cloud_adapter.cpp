@@ -13,47 +13,36 @@
 namespace pointwise_lio::ros1 {
 namespace {
 
-// Valid returns of one message before timing, in message order.
+// Valid returns of one message in message order; times are filled in afterwards.
 struct RawPoints {
-  std::vector<Eigen::Vector3f> xyz;
-  std::vector<float> intensity;
+  std::vector<core::TimedPoint> points;
   std::vector<double> raw_time;  // only when the cloud has a time field
   std::vector<int> ring;         // only when the cloud has a ring field
 };
 
-bool validPoint(const Eigen::Vector3f& p) {
-  return p.allFinite() && p.squaredNorm() > 1e-12f;
-}
-
 RawPoints readPoints(const sensor_msgs::PointCloud2& msg, const detail::CloudLayout& layout,
                      std::size_t& dropped) {
   RawPoints raw;
-  raw.xyz.reserve(layout.num_points);
+  raw.points.reserve(layout.num_points);
+  if (layout.time.present) raw.raw_time.reserve(layout.num_points);
+  core::TimedPoint point;
   for (std::size_t i = 0; i < layout.num_points; ++i) {
     const std::uint8_t* p = layout.point(msg, i);
-    const Eigen::Vector3f xyz(static_cast<float>(layout.x.read(p)),
-                              static_cast<float>(layout.y.read(p)),
-                              static_cast<float>(layout.z.read(p)));
+    point.p_lidar = Eigen::Vector3f(static_cast<float>(layout.x.read(p)),
+                                    static_cast<float>(layout.y.read(p)),
+                                    static_cast<float>(layout.z.read(p)));
     const double t = layout.time.present ? layout.time.read(p) : 0.0;
-    if (!validPoint(xyz) || !std::isfinite(t)) {
+    if (!point.p_lidar.allFinite() || point.p_lidar.squaredNorm() <= 1e-12f ||
+        !std::isfinite(t)) {
       ++dropped;
       continue;
     }
-    raw.xyz.push_back(xyz);
-    raw.intensity.push_back(layout.intensity.present ? layout.intensity.read(p) : 0.0f);
+    point.intensity = layout.intensity.present ? layout.intensity.read(p) : 0.0f;
+    raw.points.push_back(point);
     if (layout.time.present) raw.raw_time.push_back(t);
     if (layout.ring.present) raw.ring.push_back(static_cast<int>(layout.ring.read(p)));
   }
   return raw;
-}
-
-void appendPoints(const RawPoints& raw, const std::vector<double>& times, core::Scan& scan) {
-  scan.points.resize(raw.xyz.size());
-  for (std::size_t i = 0; i < raw.xyz.size(); ++i) {
-    scan.points[i].t = times[i];
-    scan.points[i].p_lidar = raw.xyz[i];
-    scan.points[i].intensity = raw.intensity[i];
-  }
 }
 
 std::string unitText(const CloudTimeDecision& d) {
@@ -63,7 +52,8 @@ std::string unitText(const CloudTimeDecision& d) {
 // Times from the time field: interpret once per layout (cached when confident), then convert.
 void timeFromField(const std::vector<double>& raw_time, const detail::CloudLayout& layout,
                    double header_s, double stamp, const CloudInputConfig& config,
-                   detail::TimeCache& cache, CloudResult& result, std::vector<double>& times) {
+                   detail::TimeCache& cache, CloudResult& result,
+                   std::vector<core::TimedPoint>& points) {
   detail::TimeFieldStats stats{raw_time.front(), raw_time.front(), raw_time.size()};
   for (double t : raw_time) stats.min = std::min(stats.min, t), stats.max = std::max(stats.max, t);
   if (!cache.valid || cache.signature != layout.signature) {
@@ -85,28 +75,30 @@ void timeFromField(const std::vector<double>& raw_time, const detail::CloudLayou
   double base = stamp;
   if (!cache.absolute && config.stamp == "end" && stats.max > 0.0) base -= stats.max * k;
   const double shift = cache.absolute ? stamp - header_s : base;
-  for (std::size_t i = 0; i < raw_time.size(); ++i) times[i] = raw_time[i] * k + shift;
+  for (std::size_t i = 0; i < raw_time.size(); ++i) points[i].t = raw_time[i] * k + shift;
   const std::string check = detail::checkScanTimes(stats.min * k + shift, stats.max * k + shift,
                                                    stamp, config);
   if (!check.empty()) result.warnings.push_back(check);
 }
 
 // No time field: azimuth over the sweep for spinning LiDARs, else the stamp for every point.
-void timeWithoutField(const RawPoints& raw, double stamp, const CloudInputConfig& config,
-                      CloudResult& result, std::vector<double>& times) {
+void timeWithoutField(RawPoints& raw, double stamp, const CloudInputConfig& config,
+                      CloudResult& result) {
+  const std::vector<double> azimuth = detail::azimuths(raw.points);
   bool spinning = config.lidar_kind == "spinning";
   if (config.lidar_kind == "auto") {
-    spinning = !raw.ring.empty() || detail::azimuthCoverageDeg(raw.xyz) > 270.0;
+    spinning = !raw.ring.empty() || detail::azimuthCoverageDeg(azimuth) > 270.0;
   }
   auto& d = result.decision;
   if (!spinning) {
     d.mode = CloudTimeDecision::Mode::kSingleStamp;
-    return;  // times already hold the stamp
+    for (auto& point : raw.points) point.t = stamp;
+    return;
   }
   d.mode = CloudTimeDecision::Mode::kAzimuth;
-  const auto timing = detail::azimuthTiming(raw.xyz, raw.ring, config.scan_period_s);
+  const auto timing = detail::azimuthTiming(azimuth, raw.ring, config.scan_period_s);
   const double base = config.stamp == "end" ? stamp - config.scan_period_s : stamp;
-  for (std::size_t i = 0; i < times.size(); ++i) times[i] = base + timing.offsets_s[i];
+  for (std::size_t i = 0; i < raw.points.size(); ++i) raw.points[i].t = base + timing.offsets_s[i];
 }
 
 }  // namespace
@@ -159,18 +151,18 @@ CloudResult CloudAdapter::convert(const sensor_msgs::PointCloud2& msg, double st
   const double stamp = std::isfinite(stamp_override_s) ? stamp_override_s : header_s;
   result.scan.stamp = stamp;
   RawPoints raw = readPoints(msg, layout, result.dropped_invalid);
-  if (raw.xyz.empty()) {
+  if (raw.points.empty()) {
     result.error = "all " + std::to_string(result.points_in) + " points are NaN, Inf or zero";
     return result;
   }
   result.decision.layout = "PointCloud2 [" + layout.fields_text + "]";
-  std::vector<double> times(raw.xyz.size(), stamp);
   if (layout.time.present) {
-    timeFromField(raw.raw_time, layout, header_s, stamp, config_, time_cache_, result, times);
+    timeFromField(raw.raw_time, layout, header_s, stamp, config_, time_cache_, result,
+                  raw.points);
   } else {
-    timeWithoutField(raw, stamp, config_, result, times);
+    timeWithoutField(raw, stamp, config_, result);
   }
-  appendPoints(raw, times, result.scan);
+  result.scan.points = std::move(raw.points);
   filterAndFinish(result);
   return result;
 }

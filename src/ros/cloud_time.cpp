@@ -5,10 +5,10 @@
 
 #include <sensor_msgs/PointField.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <map>
 
 namespace pointwise_lio::ros1::detail {
 namespace {
@@ -143,34 +143,40 @@ std::string checkScanTimes(double t_min, double t_max, double header_s,
   return "";
 }
 
-double azimuthCoverageDeg(const std::vector<Eigen::Vector3f>& points) {
-  std::vector<bool> bins(360, false);
-  for (const auto& p : points) {
-    double deg = std::atan2(p.y(), p.x()) * 180.0 / M_PI + 180.0;
-    bins[std::min(359, std::max(0, static_cast<int>(deg)))] = true;
+std::vector<double> azimuths(const std::vector<core::TimedPoint>& points) {
+  std::vector<double> azimuth(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    azimuth[i] = std::atan2(points[i].p_lidar.y(), points[i].p_lidar.x());
   }
-  double covered = 0.0;
-  for (bool bin : bins) covered += bin ? 1.0 : 0.0;
-  return covered;
+  return azimuth;
 }
 
-AzimuthTiming azimuthTiming(const std::vector<Eigen::Vector3f>& points,
-                            const std::vector<int>& rings, double period_s) {
+double azimuthCoverageDeg(const std::vector<double>& azimuth) {
+  std::vector<bool> bins(360, false);
+  for (double a : azimuth) {
+    const int bin = static_cast<int>((a + M_PI) * 180.0 / M_PI);
+    bins[std::min(359, std::max(0, bin))] = true;
+  }
+  return static_cast<double>(std::count(bins.begin(), bins.end(), true));
+}
+
+AzimuthTiming azimuthTiming(const std::vector<double>& azimuth, const std::vector<int>& rings,
+                            double period_s) {
   AzimuthTiming out;
-  const std::size_t n = points.size();
+  const std::size_t n = azimuth.size();
   if (n == 0) return out;
-  std::vector<double> azimuth(n);
-  for (std::size_t i = 0; i < n; ++i) azimuth[i] = std::atan2(points[i].y(), points[i].x());
 
   // Rotation direction: sum of azimuth steps between consecutive returns (of the same ring).
   double travelled = 0.0;
   const bool use_rings = rings.size() == n;
-  std::map<int, double> last_by_ring;
+  constexpr int kMaxRings = 4096;  // ring ids beyond this are ignored for the direction
+  std::vector<double> last_by_ring(use_rings ? kMaxRings : 0, std::nan(""));
   for (std::size_t i = 0; i < n; ++i) {
     if (use_rings) {
-      auto it = last_by_ring.find(rings[i]);
-      if (it != last_by_ring.end()) travelled += std::remainder(azimuth[i] - it->second, 2 * M_PI);
-      last_by_ring[rings[i]] = azimuth[i];
+      if (rings[i] < 0 || rings[i] >= kMaxRings) continue;
+      double& last = last_by_ring[rings[i]];
+      if (!std::isnan(last)) travelled += std::remainder(azimuth[i] - last, 2 * M_PI);
+      last = azimuth[i];
     } else if (i > 0) {
       travelled += std::remainder(azimuth[i] - azimuth[i - 1], 2 * M_PI);
     }
@@ -188,7 +194,7 @@ AzimuthTiming azimuthTiming(const std::vector<Eigen::Vector3f>& points,
     if (angle > 2 * M_PI - eps && i < n / 2) angle -= 2 * M_PI;
     out.offsets_s[i] = angle / (2 * M_PI) * period_s;
   }
-  out.coverage_deg = azimuthCoverageDeg(points);
+  out.coverage_deg = azimuthCoverageDeg(azimuth);
   return out;
 }
 

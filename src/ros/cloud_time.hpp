@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "pointwise_lio/core/types.hpp"
 #include "pointwise_lio/ros/input_config.hpp"
 
 namespace pointwise_lio::ros1::detail {
@@ -43,12 +44,15 @@ struct AzimuthTiming {
   double coverage_deg = 0.0;      ///< azimuth degrees covered by points
 };
 
-/// Per-point offsets from azimuth. rings may be empty; when given (same size as points), the
-/// rotation direction is estimated from consecutive points of the same ring.
-AzimuthTiming azimuthTiming(const std::vector<Eigen::Vector3f>& points,
-                            const std::vector<int>& rings, double period_s);
+/// atan2(y, x) of every point, rad.
+std::vector<double> azimuths(const std::vector<core::TimedPoint>& points);
 
-/// Azimuth degrees covered by the points (1-degree bins).
-double azimuthCoverageDeg(const std::vector<Eigen::Vector3f>& points);
+/// Azimuth degrees covered (1-degree bins).
+double azimuthCoverageDeg(const std::vector<double>& azimuth);
+
+/// Per-point offsets from azimuth. rings may be empty; when given (same size), the rotation
+/// direction is estimated from consecutive points of the same ring.
+AzimuthTiming azimuthTiming(const std::vector<double>& azimuth, const std::vector<int>& rings,
+                            double period_s);
 
 }  // namespace pointwise_lio::ros1::detail
