@@ -271,6 +271,63 @@ TEST(CloudAdapter, RangeAndBodyBoxFilters) {
   EXPECT_FLOAT_EQ(r.scan.points[2].p_lidar.y(), 3.0f);
 }
 
+TEST(CloudAdapter, NegativeOffsetsRelativeToTheSweepEnd) {
+  // Some drivers stamp the header at the sweep end and give offsets in [-period, 0].
+  CloudBuilder b({{"x", F32, 0}, {"y", F32, 4}, {"z", F32, 8}, {"time", F32, 12}}, 16);
+  const auto sweep = makeSweep(4, 200, kPeriod);
+  std::vector<PointValues> values;
+  for (const auto& s : sweep) values.push_back({s.p.x(), s.p.y(), s.p.z(), s.t_rel - kPeriod});
+  CloudAdapter adapter(CloudInputConfig{});
+  const CloudResult r = adapter.convert(b.build(values, kStamp));
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(r.decision.unit, "s");
+  EXPECT_FALSE(r.decision.absolute);
+  EXPECT_TRUE(r.warnings.empty());
+  EXPECT_LT(maxTimeError(r.scan, expectedTimes(sweep, kStamp - kPeriod)), 1e-6);
+}
+
+TEST(CloudAdapter, UnsortedAndDuplicatedTimesPassThroughUnchanged) {
+  // The core accepts points in any time order; the adapter must not reorder or merge them.
+  CloudBuilder b({{"x", F32, 0}, {"y", F32, 4}, {"z", F32, 8}, {"t", U32, 12}}, 16);
+  std::vector<PointValues> values;
+  std::vector<double> expected;
+  for (int i = 0; i < 300; ++i) {
+    const double t_ns = ((i * 7919) % 300) * 3e5;  // scrambled, each time used by 1..2 points
+    values.push_back({8.0, 0.01 * i, 1.0, std::floor(t_ns / 6e5) * 6e5});
+    expected.push_back(kStamp + 1e-9 * values.back()[3]);
+  }
+  CloudAdapter adapter(CloudInputConfig{});
+  const CloudResult r = adapter.convert(b.build(values, kStamp));
+  ASSERT_TRUE(r.ok);
+  EXPECT_LT(maxTimeError(r.scan, expected), 1e-6);
+}
+
+TEST(CloudAdapter, AbsurdCoordinatesAreDroppedByTheRangeFilter) {
+  CloudBuilder b({{"x", F32, 0}, {"y", F32, 4}, {"z", F32, 8}}, 12);
+  std::vector<PointValues> values = {{1e30, 0, 0}, {-3e38, 1, 1}, {5, 5, 5}, {0, 1e-20, 0}};
+  CloudInputConfig config;
+  config.lidar_kind = "solid_state";
+  CloudAdapter adapter(config, 0.5, 150.0);
+  const CloudResult r = adapter.convert(b.build(values, kStamp));
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(r.dropped_range, 2u);
+  EXPECT_EQ(r.dropped_invalid, 1u);  // 1e-20 m is a zero return
+  ASSERT_EQ(r.scan.points.size(), 1u);
+  EXPECT_FLOAT_EQ(r.scan.points[0].p_lidar.z(), 5.0f);
+}
+
+TEST(CloudAdapter, AllPointsFilteredIsOkWithAWarning) {
+  CloudBuilder b({{"x", F32, 0}, {"y", F32, 4}, {"z", F32, 8}}, 12);
+  CloudInputConfig config;
+  config.lidar_kind = "solid_state";
+  CloudAdapter adapter(config, 0.5, 150.0);
+  const CloudResult r = adapter.convert(b.build({{0.1, 0, 0}, {0, 0.2, 0}}, kStamp));
+  EXPECT_TRUE(r.ok);
+  EXPECT_TRUE(r.scan.points.empty());
+  ASSERT_GE(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings.front().find("no point of 2 is left"), std::string::npos);
+}
+
 TEST(CloudAdapter, InvalidConfigIsRefusedWithTheParameterName) {
   CloudInputConfig config;
   config.time_unit = "minutes";
