@@ -83,11 +83,16 @@ void LioNode::setUpRos() {
   ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
   imu_sub_ = nh_.subscribe(input_config_.imu_topic, config_.imu_subscriber_queue,
                            &LioNode::imuCallback, this, hints);
-  cloud_sub_ = nh_.subscribe(input_config_.lidar_topic, config_.lidar_subscriber_queue,
-                             &LioNode::cloudCallback, this, hints);
+  subscribeCloud();
   ROS_INFO_STREAM("pointwise_lio: listening to sensor_msgs/Imu on "
                   << imu_sub_.getTopic() << " and PointCloud2 / Livox CustomMsg on "
                   << cloud_sub_.getTopic() << "; odometry on " << odometry_pub_.getTopic());
+}
+
+void LioNode::subscribeCloud() {
+  cloud_sub_.shutdown();
+  cloud_sub_ = nh_.subscribe(input_config_.lidar_topic, config_.lidar_subscriber_queue,
+                             &LioNode::cloudCallback, this, ros::TransportHints().tcpNoDelay());
 }
 
 void LioNode::shutDown() {
@@ -130,6 +135,19 @@ void LioNode::cloudCallback(const topic_tools::ShapeShifter::ConstPtr& msg) {
     ++s.clouds_received;
     s.last_cloud_wall_s = now_wall;
   });
+  if (!CloudAdapter::isSupportedDatatype(msg->getDataType())) {
+    stats_.update([&](NodeStatsSnapshot& s) {
+      ++s.clouds_refused;
+      s.last_cloud_error = "message type " + msg->getDataType() + " on the LiDAR topic";
+    });
+    ROS_ERROR_STREAM_THROTTLE(5.0, "pointwise_lio: " << cloud_sub_.getTopic() << " carries "
+                                   << msg->getDataType()
+                                   << ", not sensor_msgs/PointCloud2 or a Livox CustomMsg: "
+                                      "set lidar_topic to the LiDAR's topic");
+    cloud_type_wrong_ = true;
+    return;
+  }
+  cloud_type_wrong_ = false;
   queue_.pushCloud({msg, ros::Time::now().toSec()});
 }
 

@@ -1,5 +1,6 @@
 // LioNode monitoring: messages a user can act on when an input is silent, and diagnostics
 // (diagnostic_updater) for inputs and the estimator. Runs on the ROS callback thread.
+#include <algorithm>
 #include <sstream>
 
 #include "pointwise_lio/ros/lio_node.hpp"
@@ -8,6 +9,7 @@ namespace pointwise_lio::ros1 {
 namespace {
 
 constexpr double kSilenceWarningPeriodS = 5.0;
+constexpr double kResubscribePeriodS = 2.0;
 
 double steadySecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -18,19 +20,26 @@ double silentFor(double last_s, double now_s) { return last_s < 0.0 ? now_s : no
 // "topics carrying sensor_msgs/Imu: /a, /b" or a hint that none does; notes the wrong type when
 // the subscribed topic exists with another one.
 std::string describeCandidates(const std::string& topic, const std::string& type_name,
-                               const std::vector<std::string>& types) {
+                               const std::vector<std::string>& types,
+                               const std::string& own_namespace) {
   ros::master::V_TopicInfo topics;
   if (!ros::master::getTopics(topics)) return "the ROS master did not answer";
   std::vector<std::string> matches;
   std::string topic_type;
   for (const ros::master::TopicInfo& info : topics) {
     if (info.name == topic) topic_type = info.datatype;
+    if (info.name.rfind(own_namespace + "/", 0) == 0) continue;  // our own outputs
     for (const std::string& type : types) {
       if (info.datatype == type) matches.push_back(info.name);
     }
   }
   std::ostringstream text;
-  if (!topic_type.empty() && topic_type != "*") {
+  const bool right_type =
+      std::find(types.begin(), types.end(), topic_type) != types.end();
+  if (right_type) {
+    text << topic << " is advertised but nothing arrives: is the driver or bag paused, or "
+         << "use_sim_time set without a /clock? ";
+  } else if (!topic_type.empty() && topic_type != "*") {
     text << topic << " is advertised as " << topic_type << "; ";
   }
   if (matches.empty()) {
@@ -53,10 +62,14 @@ void LioNode::watchdog(const ros::SteadyTimerEvent& /*event*/) {
     warnIfSilent("sensor_msgs/Imu", {"sensor_msgs/Imu"}, imu_sub_.getTopic(), imu_silent_s);
   }
   if (cloud_silent_s > config_.input_timeout_s) {
-    warnIfSilent("a point cloud",
+    warnIfSilent("point cloud",
                  {"sensor_msgs/PointCloud2", "livox_ros_driver/CustomMsg",
                   "livox_ros_driver2/CustomMsg"},
                  cloud_sub_.getTopic(), cloud_silent_s);
+  }
+  if (cloud_type_wrong_ && now_s - last_resubscribe_s_ > kResubscribePeriodS) {
+    last_resubscribe_s_ = now_s;
+    subscribeCloud();
   }
   if (diagnostics_) diagnostics_->update();
 }
@@ -68,7 +81,7 @@ void LioNode::warnIfSilent(const char* type_name, const std::vector<std::string>
   if (it != last_silence_warning_s_.end() && now_s - it->second < kSilenceWarningPeriodS) return;
   last_silence_warning_s_[topic] = now_s;
   ROS_WARN("pointwise_lio: no %s on %s for %.1f s (%s)", type_name, topic.c_str(), silent_s,
-           describeCandidates(topic, type_name, types).c_str());
+           describeCandidates(topic, type_name, types, pnh_.getNamespace()).c_str());
 }
 
 void LioNode::diagnoseInputs(diagnostic_updater::DiagnosticStatusWrapper& status) {

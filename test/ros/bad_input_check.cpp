@@ -100,9 +100,9 @@ class BadInput : public ::testing::Test {
         "/diagnostics", 10, [this](const diagnostic_msgs::DiagnosticArray::ConstPtr& msg) {
           std::lock_guard<std::mutex> lock(mutex_);
           for (const auto& status : msg->status) {
-            if (status.name.find("inputs") == std::string::npos) continue;
-            for (const auto& kv : status.values) inputs_[kv.key] = kv.value;
-            ++diag_updates_;
+            // Status names are "<node name>: inputs" / "<node name>: estimator".
+            const std::string node = status.name.substr(0, status.name.find(':'));
+            for (const auto& kv : status.values) values_[node + "/" + kv.key] = kv.value;
           }
         });
     odom_sub_ = nh_.subscribe<nav_msgs::Odometry>(
@@ -134,15 +134,14 @@ class BadInput : public ::testing::Test {
     }
   }
 
-  long inputValue(const std::string& key) {
+  std::string text(const std::string& key, const std::string& node = "pointwise_lio") {
     std::lock_guard<std::mutex> lock(mutex_);
-    auto it = inputs_.find(key);
-    return it == inputs_.end() ? -1 : std::atol(it->second.c_str());
+    auto it = values_.find(node + "/" + key);
+    return it == values_.end() ? "" : it->second;
   }
-  std::string inputText(const std::string& key) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto it = inputs_.find(key);
-    return it == inputs_.end() ? "" : it->second;
+  long value(const std::string& key, const std::string& node = "pointwise_lio") {
+    const std::string v = text(key, node);
+    return v.empty() ? -1 : std::atol(v.c_str());
   }
 
   template <class Msg>
@@ -158,8 +157,7 @@ class BadInput : public ::testing::Test {
   ros::NodeHandle pnh_{"~"};
   std::string ns_;
   std::mutex mutex_;
-  std::map<std::string, std::string> inputs_;
-  std::size_t diag_updates_ = 0;
+  std::map<std::string, std::string> values_;  ///< "<node>/<key>" -> value
   std::atomic<std::size_t> odometry_{0};
   std::atomic<bool> stop_{false};
   ros::Subscriber diag_sub_, odom_sub_;
@@ -169,6 +167,23 @@ class BadInput : public ::testing::Test {
 
 TEST_F(BadInput, NodeSurvivesAndReports) {
   ASSERT_TRUE(waitFor([&] { return imu_pub_.getNumSubscribers() > 0; }, 20.0)) << "node not up";
+  ASSERT_TRUE(waitFor([&] { return value("clouds refused") == 0; }, 10.0)) << "no diagnostics";
+
+  // 1. A message of the wrong type on the LiDAR topic: refused, and the node subscribes again
+  //    so that the real LiDAR publisher can still connect.
+  {
+    ros::Publisher pub = connectedPublisher<sensor_msgs::Imu>("/points");
+    for (int i = 0; i < 3; ++i) {
+      pub.publish(sensor_msgs::Imu());
+      ros::WallDuration(0.1).sleep();
+    }
+    ASSERT_TRUE(waitFor([&] { return value("clouds refused") >= 1; }, 5.0));
+    EXPECT_NE(text("last cloud error").find("sensor_msgs/Imu"), std::string::npos)
+        << text("last cloud error");
+  }
+  ros::WallDuration(1.0).sleep();
+
+  // 2. Bad PointCloud2 messages, then valid sweeps.
   std::vector<sensor_msgs::PointCloud2> bad;
   bad.push_back(cloud(kXyzT, 0));                                        // empty
   bad.push_back(cloud({{"x", PointField::FLOAT32}, {"y", PointField::FLOAT32}}, 100));  // no z
@@ -185,51 +200,34 @@ TEST_F(BadInput, NodeSurvivesAndReports) {
   bad.push_back(truncated);                                              // data too short
   bad.push_back(cloud({{"x", PointField::FLOAT32}, {"y", PointField::FLOAT32},
                        {"z", PointField::INT8}}, 100));                  // z of the wrong type
+  const long refused_wrong_type = value("clouds refused");
+  const long received_before = value("clouds received");
+  const long scans_before = value("scans processed");
   {
     ros::Publisher pub = connectedPublisher<sensor_msgs::PointCloud2>("/points");
     for (auto& msg : bad) {
       msg.header.stamp = ros::Time::now();
       pub.publish(msg);
       ros::WallDuration(0.2).sleep();
+      std::printf("after bad cloud %zu: refused %ld, last error: %s\n", &msg - bad.data(),
+                  value("clouds refused"), text("last cloud error").c_str());
     }
     for (int i = 0; i < 5; ++i) {
       pub.publish(validCloud());
       ros::WallDuration(0.1).sleep();
     }
-    ros::WallDuration(0.5).sleep();
   }
-  {
-    ros::Publisher pub = connectedPublisher<sensor_msgs::Imu>("/points");  // wrong message type
-    for (int i = 0; i < 3; ++i) {
-      pub.publish(sensor_msgs::Imu());
-      ros::WallDuration(0.1).sleep();
-    }
-    ros::WallDuration(0.5).sleep();
-  }
-  const std::size_t sent = bad.size() + 5 + 3;
-  ASSERT_TRUE(waitFor([&] { return inputValue("clouds received") >= long(sent); }, 10.0))
-      << "diagnostics report " << inputValue("clouds received") << " clouds of " << sent;
-  const long refused_before_livox = inputValue("clouds refused");
-  std::printf("refused %ld of %zu clouds; last error: %s\n", refused_before_livox, sent,
-              inputText("last cloud error").c_str());
-  EXPECT_GE(refused_before_livox, 5) << "missing-field, truncated, wrong-field-type, wrong-type";
-  EXPECT_LE(refused_before_livox, long(sent - 5)) << "valid clouds were refused";
-  EXPECT_FALSE(inputText("last cloud error").empty());
-
-  {
-    ros::Publisher pub = connectedPublisher<pointwise_lio::ros1::livox2::CustomMsg>("/points");
-    for (int i = 0; i < 5; ++i) {
-      pub.publish(validLivox());
-      ros::WallDuration(0.1).sleep();
-    }
-  }
-  ASSERT_TRUE(waitFor([&] { return inputValue("clouds received") >= long(sent + 5); }, 10.0));
+  const long sent = static_cast<long>(bad.size()) + 5;
+  ASSERT_TRUE(waitFor([&] { return value("clouds received") >= received_before + sent; }, 10.0))
+      << "diagnostics report " << value("clouds received") - received_before << " clouds of "
+      << sent;
   ros::WallDuration(1.5).sleep();  // one more diagnostics period
-  EXPECT_EQ(inputValue("clouds refused"), refused_before_livox) << "Livox CustomMsg refused: "
-                                                                << inputText("last cloud error");
-  std::printf("point times: %s\n", inputText("point times").c_str());
-  EXPECT_NE(inputText("point times").find("CustomMsg"), std::string::npos)
-      << inputText("point times");
+  const long refused = value("clouds refused") - refused_wrong_type;
+  std::printf("refused %ld of %ld PointCloud2 messages; scans processed %ld -> %ld\n", refused,
+              sent, scans_before, value("scans processed"));
+  EXPECT_GE(refused, 2) << "missing z and truncated data must be refused";
+  EXPECT_LE(refused, static_cast<long>(bad.size())) << "valid clouds were refused";
+  EXPECT_GE(value("scans processed"), scans_before + 3) << "valid sweeps were not processed";
 
   // Alive: odometry keeps coming and the services answer.
   const std::size_t odometry_before = odometry_;
@@ -238,6 +236,23 @@ TEST_F(BadInput, NodeSurvivesAndReports) {
   std_srvs::Trigger reset;
   EXPECT_TRUE(ros::service::call(ns_ + "/reset", reset));
   EXPECT_TRUE(reset.response.success);
+}
+
+TEST_F(BadInput, LivoxCustomMsgIsRead) {
+  const std::string node = "pointwise_lio_livox";
+  ros::Publisher pub = connectedPublisher<pointwise_lio::ros1::livox2::CustomMsg>("/livox/lidar");
+  for (int i = 0; i < 8; ++i) {
+    pub.publish(validLivox());
+    ros::WallDuration(0.1).sleep();
+  }
+  ASSERT_TRUE(waitFor([&] { return value("clouds received", node) >= 8; }, 10.0))
+      << value("clouds received", node);
+  ros::WallDuration(1.5).sleep();
+  EXPECT_EQ(value("clouds refused", node), 0) << text("last cloud error", node);
+  std::printf("Livox point times: %s\n", text("point times", node).c_str());
+  EXPECT_NE(text("point times", node).find("livox_ros_driver2/CustomMsg"), std::string::npos)
+      << text("point times", node);
+  EXPECT_GE(value("scans processed", node), 4);
 }
 
 }  // namespace

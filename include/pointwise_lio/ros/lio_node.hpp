@@ -207,6 +207,7 @@ class LioNode {
   void saveOnShutdown();
   // Monitoring (callback thread).
   void watchdog(const ros::SteadyTimerEvent& event);
+  void subscribeCloud();
   void warnIfSilent(const char* type_name, const std::vector<std::string>& types,
                     const std::string& topic, double silent_s);
   void diagnoseInputs(diagnostic_updater::DiagnosticStatusWrapper& status);
@@ -240,6 +241,11 @@ class LioNode {
 
   // Monitoring state (callback thread).
   std::map<std::string, double> last_silence_warning_s_;
+  /// Set while the LiDAR topic delivers a wrong message type: roscpp binds a ShapeShifter
+  /// subscription to the first publisher's type, so the watchdog subscribes again (every
+  /// kResubscribePeriodS) until a supported message arrives, letting the right publisher connect.
+  std::atomic<bool> cloud_type_wrong_{false};
+  double last_resubscribe_s_ = 0.0;
   std::size_t diag_prev_imu_ = 0;
   std::size_t diag_prev_clouds_ = 0;
   double diag_prev_wall_s_ = 0.0;
