@@ -60,6 +60,8 @@ void LidarConfig::validate() const {
   require(max_range_m > min_range_m, "lidar/max_range", max_range_m, "a value > lidar/min_range");
   require(point_stride >= 1, "lidar/point_stride", point_stride, "an integer >= 1");
   requireNonNegative("lidar/downsample_voxel", downsample_voxel_m);
+  require(max_points_per_scan >= 0, "lidar/max_points_per_scan", max_points_per_scan,
+          "an integer >= 0 (0: no limit)");
   requirePositive("lidar/point_noise", point_noise_m);
 }
 

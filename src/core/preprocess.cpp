@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <unordered_map>
 
 namespace pointwise_lio::core {
 namespace {
@@ -23,30 +22,56 @@ std::uint64_t voxelKey(const Eigen::Vector3f& p, float inv_voxel, Eigen::Vector3
 }  // namespace
 
 std::vector<TimedPoint> voxelDownsample(const std::vector<TimedPoint>& points, double voxel_m) {
-  if (voxel_m <= 0.0) return points;
+  if (voxel_m <= 0.0 || points.empty()) return points;
   const float voxel = static_cast<float>(voxel_m);
   const float inv_voxel = 1.0f / voxel;
-  struct Best {
-    std::size_t index;
+  // Open-addressing hash table (linear probing, load <= 0.5): voxel key -> best point so far.
+  std::size_t capacity = 64;
+  while (capacity < 2 * points.size()) capacity *= 2;
+  const std::size_t mask = capacity - 1;
+  constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+  struct Slot {
+    std::uint64_t key;
+    std::uint32_t index;
     float squared_distance;
   };
-  std::unordered_map<std::uint64_t, Best> best;
-  best.reserve(points.size() / 4 + 16);
+  std::vector<Slot> table(capacity, Slot{kEmpty, 0, 0.0f});
   Eigen::Vector3f centre;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const std::uint64_t key = voxelKey(points[i].p_lidar, inv_voxel, centre, voxel);
     const float d2 = (points[i].p_lidar - centre).squaredNorm();
-    auto [it, inserted] = best.try_emplace(key, Best{i, d2});
-    if (!inserted && d2 < it->second.squared_distance) it->second = Best{i, d2};
+    std::size_t slot = (key * 0x9E3779B97F4A7C15ull) >> 20 & mask;
+    while (table[slot].key != kEmpty && table[slot].key != key) slot = (slot + 1) & mask;
+    Slot& entry = table[slot];
+    if (entry.key == kEmpty) {
+      entry = Slot{key, static_cast<std::uint32_t>(i), d2};
+    } else if (d2 < entry.squared_distance) {
+      entry.index = static_cast<std::uint32_t>(i);
+      entry.squared_distance = d2;
+    }
   }
-  std::vector<std::size_t> kept;
-  kept.reserve(best.size());
-  for (const auto& entry : best) kept.push_back(entry.second.index);
-  std::sort(kept.begin(), kept.end());
+  std::vector<char> keep(points.size(), 0);
+  for (const Slot& entry : table) {
+    if (entry.key != kEmpty) keep[entry.index] = 1;
+  }
   std::vector<TimedPoint> out;
-  out.reserve(kept.size());
-  for (std::size_t i : kept) out.push_back(points[i]);
+  out.reserve(points.size() / 2);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (keep[i]) out.push_back(points[i]);
+  }
   return out;
+}
+
+std::vector<TimedPoint> evenSubset(std::vector<TimedPoint> points, std::size_t max_points) {
+  if (max_points == 0 || points.size() <= max_points) return points;
+  // Keep index i when floor(i * max / n) steps: max points spread evenly over the input order.
+  const std::size_t n = points.size();
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if ((i * max_points) / n != ((i + 1) * max_points) / n) points[kept++] = points[i];
+  }
+  points.resize(kept);
+  return points;
 }
 
 PreprocessResult preprocessScan(const Scan& scan, const LidarConfig& config) {
@@ -78,7 +103,8 @@ PreprocessResult preprocessScan(const Scan& scan, const LidarConfig& config) {
   result.points_filtered += result.points_invalid;
   result.t_first = std::isfinite(t_first) ? t_first : scan.stamp + config.time_offset_s;
   result.t_last = std::isfinite(t_last) ? t_last : result.t_first;
-  result.points = voxelDownsample(valid, config.downsample_voxel_m);
+  result.points = evenSubset(voxelDownsample(valid, config.downsample_voxel_m),
+                             static_cast<std::size_t>(config.max_points_per_scan));
   std::stable_sort(result.points.begin(), result.points.end(),
                    [](const TimedPoint& a, const TimedPoint& b) { return a.t < b.t; });
   return result;

@@ -65,6 +65,9 @@ struct LidarConfig {
   double max_range_m = 150.0;
   int point_stride = 1;         ///< keep every n-th point before downsampling
   double downsample_voxel_m = 0.5;  ///< per-scan voxel downsampling (0: off); keeps point times
+  /// After downsampling, at most this many points per scan, chosen evenly (0: no limit). Bounds
+  /// the CPU per scan in large open scenes without thinning small indoor ones.
+  int max_points_per_scan = 5000;
   double point_noise_m = 0.02;  ///< std of the point-to-plane residual
 
   template <class V>
@@ -76,6 +79,7 @@ struct LidarConfig {
     v("max_range", max_range_m, "m", "points farther than this are dropped");
     v("point_stride", point_stride, "", "keep every n-th point");
     v("downsample_voxel", downsample_voxel_m, "m", "per-scan voxel size (0: off)");
+    v("max_points_per_scan", max_points_per_scan, "", "points kept per scan at most (0: all)");
     v("point_noise", point_noise_m, "m", "point-to-plane residual std");
   }
   void validate() const;

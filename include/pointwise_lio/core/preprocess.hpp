@@ -22,6 +22,9 @@ struct PreprocessResult {
 /// Keeps, per voxel of edge `voxel_m`, the point nearest the voxel centre (voxel_m <= 0: all).
 std::vector<TimedPoint> voxelDownsample(const std::vector<TimedPoint>& points, double voxel_m);
 
+/// At most `max_points` (0: all) of `points`, spread evenly over their order.
+std::vector<TimedPoint> evenSubset(std::vector<TimedPoint> points, std::size_t max_points);
+
 PreprocessResult preprocessScan(const Scan& scan, const LidarConfig& config);
 
 }  // namespace pointwise_lio::core

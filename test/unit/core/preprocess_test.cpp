@@ -71,3 +71,25 @@ TEST(Preprocess, StrideKeepsEveryNthPoint) {
 
 }  // namespace
 }  // namespace pointwise_lio::core
+
+namespace pointwise_lio::core {
+namespace {
+
+TEST(Preprocess, EvenSubsetKeepsExactlyTheBudgetSpreadOverTheScan) {
+  std::vector<TimedPoint> in;
+  for (int i = 0; i < 1000; ++i) in.push_back(point(i * 1e-4, static_cast<float>(i), 0, 0));
+  const std::vector<TimedPoint> out = evenSubset(in, 300);
+  ASSERT_EQ(out.size(), 300u);
+  EXPECT_LT(out.front().p_lidar.x(), 5.0f);
+  EXPECT_GT(out.back().p_lidar.x(), 995.0f);
+  for (std::size_t i = 1; i < out.size(); ++i) {
+    const float gap = out[i].p_lidar.x() - out[i - 1].p_lidar.x();
+    EXPECT_GE(gap, 3.0f);
+    EXPECT_LE(gap, 4.0f);
+  }
+  EXPECT_EQ(evenSubset(in, 0).size(), 1000u);
+  EXPECT_EQ(evenSubset(in, 5000).size(), 1000u);
+}
+
+}  // namespace
+}  // namespace pointwise_lio::core
