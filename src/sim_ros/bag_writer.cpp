@@ -35,8 +35,8 @@ BagDescription describe(const Recording& rec, const BagOptions& o) {
                                    : "; point_step 18");
   } else if (family == "hesai") {
     d.time_field = "timestamp";
-    d.cloud_layout = "hesai: x y z float32 @0/4/8, intensity float32 @16, ring uint16 @20, "
-                     "timestamp float64 @24 (absolute s); point_step 32";
+    d.cloud_layout = "HesaiLidar_General_ROS: x y z float32 @0/4/8, intensity float32 @16, "
+                     "timestamp float64 @24 (absolute s), ring uint16 @32; point_step 48";
   } else if (o.livox_custom_msg) {
     const int driver = o.livox_driver != 0 ? o.livox_driver : (rec.lidar.rings == 6 ? 1 : 2);
     d.cloud_message_type = driver == 1 ? "livox_ros_driver/CustomMsg" : "livox_ros_driver2/CustomMsg";

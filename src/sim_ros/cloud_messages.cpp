@@ -147,19 +147,19 @@ sensor_msgs::PointCloud2 hesaiCloud(const Recording& rec, size_t scan) {
   const ScanChannels& ch = rec.channels[scan];
   sensor_msgs::PointCloud2 cloud;
   cloud.header = header(s.stamp, rec.lidar.lidar_frame, static_cast<std::uint32_t>(scan));
-  CloudWriter w(cloud, 32);
+  CloudWriter w(cloud, 48);
   w.field("x", 0, PointField::FLOAT32);
   w.field("y", 4, PointField::FLOAT32);
   w.field("z", 8, PointField::FLOAT32);
   w.field("intensity", 16, PointField::FLOAT32);
-  w.field("ring", 20, PointField::UINT16);
   w.field("timestamp", 24, PointField::FLOAT64);
+  w.field("ring", 32, PointField::UINT16);
   w.resize(1, static_cast<std::uint32_t>(s.points.size()));
   for (size_t i = 0; i < s.points.size(); ++i) {
     w.xyz(i, s.points[i].p_lidar);
     w.set(i, 16, static_cast<float>(ch.reflectivity[i]));
-    w.set(i, 20, ch.ring[i]);
     w.set(i, 24, s.points[i].t);
+    w.set(i, 32, ch.ring[i]);
   }
   return cloud;
 }

@@ -25,8 +25,8 @@ sensor_msgs::PointCloud2 velodyneCloud(const Recording& rec, size_t scan, bool t
 /// @17, timestamp float64 @18 (absolute ns); point_step 26.
 sensor_msgs::PointCloud2 livoxCloud(const Recording& rec, size_t scan);
 
-/// Hesai (HesaiLidar_ROS_2.0): x y z @0/4/8 float32, intensity @16 float32, ring @20 uint16,
-/// timestamp @24 float64 (absolute s); point_step 32.
+/// Hesai (HesaiLidar_General_ROS, the ROS 1 driver for the XT32): x y z @0/4/8 float32,
+/// intensity @16 float32, timestamp @24 float64 (absolute s), ring @32 uint16; point_step 48.
 sensor_msgs::PointCloud2 hesaiCloud(const Recording& rec, size_t scan);
 
 /// Livox CustomMsg: timebase = first point (ns), offset_time ns after it.

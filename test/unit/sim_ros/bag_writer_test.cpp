@@ -92,7 +92,7 @@ TEST_P(EveryCloudLayout, DriverLayoutAndTimesMatchTheRecording) {
       {"ouster_os1_64", {48, "t", 20, sensor_msgs::PointField::UINT32}},
       {"velodyne_vlp16", {22, "time", 18, sensor_msgs::PointField::FLOAT32}},
       {"livox_mid360", {26, "timestamp", 18, sensor_msgs::PointField::FLOAT64}},
-      {"hesai_xt32", {32, "timestamp", 24, sensor_msgs::PointField::FLOAT64}}};
+      {"hesai_xt32", {48, "timestamp", 24, sensor_msgs::PointField::FLOAT64}}};
   const Layout& want = layouts.at(GetParam());
   const fs::path dir = tempDir(GetParam());
   const Recording rec = simulate(shortConfig(GetParam()));
