@@ -19,7 +19,7 @@ void addTree(std::vector<Primitive>& out, const Vector2d& xy, double height, dou
   out.push_back(Primitive::sphere(Vector3d(xy.x(), xy.y(), height + 0.6 * crown), crown, 90.0f));
 }
 
-/// Outdoor campus: buildings inside and outside a ~270 m loop, trees, curbs, lamp posts,
+/// Outdoor campus: buildings inside and outside a 304 m loop, trees, curbs, lamp posts,
 /// ramps and embankments (tilted boxes) for uneven ground.
 Scene makeCampus() {
   TrackRegion track;
