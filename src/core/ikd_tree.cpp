@@ -54,22 +54,32 @@ void IkdTreeConfig::validate() const {
 }
 
 struct IkdTree::Impl {
-  struct Node {
+  static constexpr std::uint32_t kBucket = 32;     ///< point slots per leaf
+  static constexpr std::size_t kLeafTarget = 16;  ///< build() leaves hold at most this many
+
+  struct Slot {
     Eigen::Vector3f point;
-    Eigen::Vector3f box_min;  ///< bounds of the live points of the sub-tree (empty: +inf/-inf)
-    Eigen::Vector3f box_max;
-    std::int32_t left = kNone;
+    bool deleted;
+  };
+  struct Node {
+    /// Bounds of the live points of the sub-tree (empty: +inf/-inf).
+    Eigen::Vector3f box_min = Eigen::Vector3f::Constant(kInf);
+    Eigen::Vector3f box_max = Eigen::Vector3f::Constant(-kInf);
+    std::int32_t left = kNone;    ///< internal node: children (one may be kNone)
     std::int32_t right = kNone;
-    std::uint32_t size = 1;     ///< nodes in the sub-tree, deleted ones included
-    std::uint32_t deleted = 0;  ///< deleted nodes in the sub-tree
-    std::uint8_t axis = 0;      ///< split axis, steers inserts only
-    bool point_deleted = false;
-    bool subtree_deleted = false;  ///< lazy tag: all deleted, children not yet told
+    std::int32_t bucket = kNone;  ///< leaf: first of its kBucket slots; kNone for internal
+    std::uint32_t size = 0;       ///< point slots in the sub-tree, deleted ones included
+    std::uint32_t deleted = 0;    ///< deleted slots in the sub-tree
+    float split = 0.0f;           ///< internal: inserts with p[axis] < split go left
+    std::uint8_t axis = 0;
+    bool subtree_deleted = false;  ///< lazy tag (internal): all deleted, children not yet told
+    bool leaf() const { return bucket != kNone; }
   };
 
   IkdTreeConfig config;
   std::vector<Node> nodes;
-  std::vector<std::int32_t> free_list;
+  std::vector<Slot> slots;  // leaf buckets, kBucket consecutive slots each
+  std::vector<std::int32_t> free_nodes, free_buckets;
   std::int32_t root = kNone;
   std::size_t rebuilds = 0;
   std::vector<Eigen::Vector3f> scratch;  // live points of a sub-tree being rebuilt
@@ -81,30 +91,69 @@ struct IkdTree::Impl {
     return i == kNone ? 0 : nodes[i].size - nodes[i].deleted;
   }
   std::uint32_t sizeOf(std::int32_t i) const { return i == kNone ? 0 : nodes[i].size; }
+  Slot* bucketOf(const Node& n) { return slots.data() + n.bucket; }
+  const Slot* bucketOf(const Node& n) const { return slots.data() + n.bucket; }
 
-  // Single inserts reuse freed slots; rebuilt sub-trees are appended in pre-order (contiguous,
-  // cache friendly) and compact() reclaims the holes once they outnumber the nodes in use.
-  std::int32_t allocate(const Eigen::Vector3f& p, bool reuse_free_slot) {
-    Node n;
-    n.point = n.box_min = n.box_max = p;
-    if (reuse_free_slot && !free_list.empty()) {
-      const std::int32_t i = free_list.back();
-      free_list.pop_back();
-      nodes[i] = n;
+  // Single inserts reuse freed nodes and buckets; rebuilt sub-trees are appended in pre-order
+  // (cache friendly) and compact() reclaims the holes once they outnumber what is in use.
+  std::int32_t allocNode(bool reuse) {
+    if (reuse && !free_nodes.empty()) {
+      const std::int32_t i = free_nodes.back();
+      free_nodes.pop_back();
+      nodes[i] = Node{};
       return i;
     }
-    nodes.push_back(n);
+    nodes.emplace_back();
     return static_cast<std::int32_t>(nodes.size() - 1);
   }
+  std::int32_t allocBucket(bool reuse) {
+    if (reuse && !free_buckets.empty()) {
+      const std::int32_t b = free_buckets.back();
+      free_buckets.pop_back();
+      return b;
+    }
+    slots.resize(slots.size() + kBucket);
+    return static_cast<std::int32_t>(slots.size() - kBucket);
+  }
 
-  // Copies the reachable nodes in pre-order into a fresh arena; the tree structure is unchanged.
+  std::int32_t makeLeaf(const Eigen::Vector3f* first, std::size_t count, bool reuse) {
+    const std::int32_t b = allocBucket(reuse);
+    const std::int32_t i = allocNode(reuse);
+    Node& n = nodes[i];
+    n.bucket = b;
+    n.size = static_cast<std::uint32_t>(count);
+    for (std::size_t j = 0; j < count; ++j) slots[b + j] = Slot{first[j], false};
+    pullUp(i);
+    return i;
+  }
+
+  void release(std::int32_t i) {
+    if (i == kNone) return;
+    if (nodes[i].leaf()) {
+      free_buckets.push_back(nodes[i].bucket);
+    } else {
+      release(nodes[i].left);
+      release(nodes[i].right);
+    }
+    free_nodes.push_back(i);
+  }
+
+  // Copies the reachable nodes and buckets in pre-order into fresh arenas; same tree shape.
   void compact() {
     std::vector<Node> packed;
-    packed.reserve(sizeOf(root));
+    std::vector<Slot> packed_slots;
+    packed.reserve(nodes.size() - free_nodes.size());
+    packed_slots.reserve(slots.size() - free_buckets.size() * kBucket);
     const auto copy = [&](const auto& self, std::int32_t i) -> std::int32_t {
       if (i == kNone) return kNone;
       const auto j = static_cast<std::int32_t>(packed.size());
       packed.push_back(nodes[i]);
+      if (nodes[i].leaf()) {
+        packed[j].bucket = static_cast<std::int32_t>(packed_slots.size());
+        const Slot* b = bucketOf(nodes[i]);
+        packed_slots.insert(packed_slots.end(), b, b + kBucket);
+        return j;
+      }
       const std::int32_t left = self(self, nodes[i].left);
       const std::int32_t right = self(self, nodes[i].right);
       packed[j].left = left;
@@ -113,33 +162,42 @@ struct IkdTree::Impl {
     };
     root = copy(copy, root);
     nodes.swap(packed);
-    free_list.clear();
+    slots.swap(packed_slots);
+    free_nodes.clear();
+    free_buckets.clear();
   }
 
   void compactIfSparse() {
-    if (free_list.size() > 1024 && free_list.size() > nodes.size() / 2) compact();
+    const bool sparse_nodes = free_nodes.size() > 1024 && free_nodes.size() > nodes.size() / 2;
+    const std::size_t buckets = slots.size() / kBucket;
+    const bool sparse_buckets = free_buckets.size() > 256 && free_buckets.size() > buckets / 2;
+    if (sparse_nodes || sparse_buckets) compact();
   }
 
-  void release(std::int32_t i) {
-    if (i == kNone) return;
-    release(nodes[i].left);
-    release(nodes[i].right);
-    free_list.push_back(i);
-  }
-
-  // Recompute the counts and the live bounding box of node i from its point and its children.
+  // Recompute the counts and the live bounding box of node i from its slots or its children.
   void pullUp(std::int32_t i) {
     Node& n = nodes[i];
-    n.size = 1 + sizeOf(n.left) + sizeOf(n.right);
-    n.deleted = (n.point_deleted ? 1 : 0);
     n.box_min.setConstant(kInf);
     n.box_max.setConstant(-kInf);
-    if (!n.point_deleted) n.box_min = n.box_max = n.point;
+    if (n.leaf()) {
+      n.deleted = 0;
+      const Slot* b = bucketOf(n);
+      for (std::uint32_t j = 0; j < n.size; ++j) {
+        if (b[j].deleted) {
+          ++n.deleted;
+          continue;
+        }
+        n.box_min = n.box_min.cwiseMin(b[j].point);
+        n.box_max = n.box_max.cwiseMax(b[j].point);
+      }
+      return;
+    }
+    n.size = sizeOf(n.left) + sizeOf(n.right);
+    n.deleted = 0;
     for (std::int32_t c : {n.left, n.right}) {
       if (c == kNone) continue;
       const Node& child = nodes[c];
       n.deleted += child.deleted;
-      if (child.size == child.deleted) continue;
       n.box_min = n.box_min.cwiseMin(child.box_min);
       n.box_max = n.box_max.cwiseMax(child.box_max);
     }
@@ -147,7 +205,12 @@ struct IkdTree::Impl {
 
   void tagDeleted(std::int32_t i) {
     Node& n = nodes[i];
-    n.point_deleted = n.subtree_deleted = true;
+    if (n.leaf()) {
+      Slot* b = bucketOf(n);
+      for (std::uint32_t j = 0; j < n.size; ++j) b[j].deleted = true;
+    } else {
+      n.subtree_deleted = true;
+    }
     n.deleted = n.size;
     n.box_min.setConstant(kInf);
     n.box_max.setConstant(-kInf);
@@ -161,9 +224,10 @@ struct IkdTree::Impl {
     if (n.right != kNone) tagDeleted(n.right);
   }
 
-  // Balanced build of pts[lo, hi): median on the widest axis of the range.
+  // Balanced build of pts[lo, hi): median on the widest axis, leaves of <= kLeafTarget points.
   std::int32_t buildRange(std::vector<Eigen::Vector3f>& pts, std::size_t lo, std::size_t hi) {
     if (lo >= hi) return kNone;
+    if (hi - lo <= kLeafTarget) return makeLeaf(pts.data() + lo, hi - lo, false);
     Eigen::Vector3f mn = pts[lo], mx = pts[lo];
     for (std::size_t j = lo + 1; j < hi; ++j) {
       mn = mn.cwiseMin(pts[j]);
@@ -176,10 +240,11 @@ struct IkdTree::Impl {
                      [axis](const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
                        return a[axis] < b[axis];
                      });
-    const std::int32_t i = allocate(pts[mid], false);
+    const std::int32_t i = allocNode(false);
     nodes[i].axis = static_cast<std::uint8_t>(axis);
+    nodes[i].split = pts[mid][axis];
     const std::int32_t left = buildRange(pts, lo, mid);
-    const std::int32_t right = buildRange(pts, mid + 1, hi);
+    const std::int32_t right = buildRange(pts, mid, hi);
     nodes[i].left = left;
     nodes[i].right = right;
     pullUp(i);
@@ -189,26 +254,38 @@ struct IkdTree::Impl {
   void collectLive(std::int32_t i, std::vector<Eigen::Vector3f>& out) const {
     if (live(i) == 0) return;  // also stops at lazily tagged sub-trees
     const Node& n = nodes[i];
-    if (!n.point_deleted) out.push_back(n.point);
+    if (n.leaf()) {
+      const Slot* b = bucketOf(n);
+      for (std::uint32_t j = 0; j < n.size; ++j)
+        if (!b[j].deleted) out.push_back(b[j].point);
+      return;
+    }
     collectLive(n.left, out);
     collectLive(n.right, out);
   }
 
   bool needsRebuild(std::int32_t i) const {
     const Node& n = nodes[i];
-    if (n.size < config.min_rebuild_size) return false;
+    if (n.leaf() || n.size < config.min_rebuild_size) return false;
     const double larger_child = std::max(sizeOf(n.left), sizeOf(n.right));
-    return n.deleted > config.delete_alpha * n.size ||
-           larger_child > config.balance_alpha * (n.size - 1);
+    return n.deleted > config.delete_alpha * n.size || larger_child > config.balance_alpha * n.size;
   }
 
-  // Replaces sub-tree i by a balanced tree of its live points; returns the new root (or kNone).
-  std::int32_t rebuild(std::int32_t i) {
+  // Replaces sub-tree i by a balanced tree of its live points (plus `extra`, if given); returns
+  // the new root (or kNone).
+  std::int32_t rebuild(std::int32_t i, const Eigen::Vector3f* extra = nullptr) {
     scratch.clear();
     collectLive(i, scratch);
+    if (extra) scratch.push_back(*extra);
     release(i);
-    ++rebuilds;
+    if (!extra) ++rebuilds;
     return buildRange(scratch, 0, scratch.size());
+  }
+
+  std::int32_t& childLink(std::int32_t parent, const Eigen::Vector3f& p) {
+    if (parent == kNone) return root;
+    Node& n = nodes[parent];
+    return p[n.axis] < n.split ? n.left : n.right;
   }
 
   void replaceChild(std::int32_t parent, std::int32_t old_child, std::int32_t new_child) {
@@ -221,25 +298,28 @@ struct IkdTree::Impl {
     }
   }
 
-  // Adds p as a leaf, then rebuilds the top-most sub-tree on its path that crossed a threshold.
+  // Adds p to its leaf (a full leaf is split), then rebuilds the top-most sub-tree on the path
+  // that crossed a threshold.
   void insertPoint(const Eigen::Vector3f& p) {
-    if (root == kNone) {
-      root = allocate(p, true);
-      return;
-    }
     path.clear();
-    std::int32_t i = root;
-    while (i != kNone) {
+    std::int32_t parent = kNone, i = root;
+    while (i != kNone && !nodes[i].leaf()) {
       pushDown(i);
       path.push_back(i);
-      const Node& n = nodes[i];
-      i = p[n.axis] < n.point[n.axis] ? n.left : n.right;
+      parent = i;
+      i = p[nodes[i].axis] < nodes[i].split ? nodes[i].left : nodes[i].right;
     }
-    const std::int32_t parent = path.back();
-    const std::int32_t leaf = allocate(p, true);
-    nodes[leaf].axis = static_cast<std::uint8_t>((nodes[parent].axis + 1) % 3);
-    Node& pn = nodes[parent];
-    (p[pn.axis] < pn.point[pn.axis] ? pn.left : pn.right) = leaf;
+    if (i == kNone) {
+      const std::int32_t leaf = makeLeaf(&p, 1, true);
+      childLink(parent, p) = leaf;
+    } else if (nodes[i].size < kBucket) {
+      Node& n = nodes[i];
+      bucketOf(n)[n.size++] = Slot{p, false};
+      pullUp(i);
+    } else {  // full leaf: split it (deleted slots are dropped on the way)
+      const std::int32_t replacement = rebuild(i, &p);
+      replaceChild(parent, i, replacement);
+    }
     for (auto it = path.rbegin(); it != path.rend(); ++it) pullUp(*it);
     for (std::size_t k = 0; k < path.size(); ++k) {
       if (!needsRebuild(path[k])) continue;
@@ -247,6 +327,20 @@ struct IkdTree::Impl {
       for (std::size_t j = k; j-- > 0;) pullUp(path[j]);
       break;
     }
+  }
+
+  // Drops the deleted slots of a leaf; releases it when none is left. Returns its index or kNone.
+  std::int32_t squeezeLeaf(std::int32_t i) {
+    Node& n = nodes[i];
+    Slot* b = bucketOf(n);
+    std::uint32_t kept = 0;
+    for (std::uint32_t j = 0; j < n.size; ++j)
+      if (!b[j].deleted) b[kept++] = b[j];
+    n.size = kept;
+    n.deleted = 0;
+    if (kept > 0) return i;
+    release(i);
+    return kNone;
   }
 
   // Lazily deletes the live points for which `inside` holds; `classify` tells from a sub-tree's
@@ -257,19 +351,34 @@ struct IkdTree::Impl {
     if (live(i) == 0) return i;
     const Overlap overlap = classify(nodes[i].box_min, nodes[i].box_max);
     if (overlap == Overlap::kNone) return i;
-    if (overlap == Overlap::kAll) {
+    if (overlap == Overlap::kAll) {  // a tagged node keeps its counts: no pullUp from children
       count += live(i);
       tagDeleted(i);
-    } else {
-      if (!nodes[i].point_deleted && inside(nodes[i].point)) {
-        nodes[i].point_deleted = true;
+      if (nodes[i].leaf()) return squeezeLeaf(i);
+      return needsRebuild(i) ? rebuild(i) : i;
+    }
+    if (nodes[i].leaf()) {
+      Slot* b = bucketOf(nodes[i]);
+      for (std::uint32_t j = 0; j < nodes[i].size; ++j) {
+        if (b[j].deleted || !inside(b[j].point)) continue;
+        b[j].deleted = true;
         ++count;
       }
+    } else {
       const std::int32_t left = erase(nodes[i].left, classify, inside, count);
       nodes[i].left = left;
       const std::int32_t right = erase(nodes[i].right, classify, inside, count);
       nodes[i].right = right;
-      pullUp(i);
+    }
+    if (nodes[i].leaf()) {
+      i = squeezeLeaf(i);
+      if (i != kNone) pullUp(i);
+      return i;
+    }
+    pullUp(i);
+    if (nodes[i].size == 0) {
+      release(i);
+      return kNone;
     }
     return needsRebuild(i) ? rebuild(i) : i;
   }
@@ -280,11 +389,15 @@ struct IkdTree::Impl {
     const Node& n = nodes[i];
     if ((n.box_max.array() < box.min.array()).any() || (n.box_min.array() > box.max.array()).any())
       return;
-    if (!n.point_deleted && box.contains(n.point)) visit(n.point);
+    if (n.leaf()) {
+      const Slot* b = bucketOf(n);
+      for (std::uint32_t j = 0; j < n.size; ++j)
+        if (!b[j].deleted && box.contains(b[j].point)) visit(b[j].point);
+      return;
+    }
     visitBox(n.left, box, visit);
     visitBox(n.right, box, visit);
   }
-
   // Voxel thinning: the voxel keeps the point nearest its centre. Returns true if p was added.
   bool insertThinned(const Eigen::Vector3f& p) {
     const float v = static_cast<float>(config.voxel_size_m);
@@ -337,8 +450,12 @@ struct IkdTree::Impl {
     Node& n = nodes[i];
     if ((from.array() < n.box_min.array()).any() || (from.array() > n.box_max.array()).any())
       return false;
-    if (!n.point_deleted && n.point == from) {
-      n.point = to;
+    if (n.leaf()) {
+      Slot* b = bucketOf(n);
+      std::uint32_t j = 0;
+      while (j < n.size && (b[j].deleted || b[j].point != from)) ++j;
+      if (j == n.size) return false;
+      b[j].point = to;
     } else if (!movePoint(n.left, from, to) && !movePoint(n.right, from, to)) {
       return false;
     }
@@ -346,8 +463,8 @@ struct IkdTree::Impl {
     return true;
   }
 
-  // Recounts sub-tree i from scratch and compares with its stored counts and live box. Tagged
-  // sub-trees count as all deleted (their children are stale by design).
+  // Recounts sub-tree i from scratch and compares with its stored counts and live box. Below a
+  // lazy tag the fields are stale by design and only the structure is counted.
   bool consistent(std::int32_t i, std::uint32_t& size, std::uint32_t& dead, Eigen::Vector3f& lo,
                   Eigen::Vector3f& hi, bool tagged) const {
     size = dead = 0;
@@ -355,22 +472,31 @@ struct IkdTree::Impl {
     hi.setConstant(-kInf);
     if (i == kNone) return true;
     const Node& n = nodes[i];
-    tagged = tagged || n.subtree_deleted;
-    std::uint32_t ls, ld, rs, rd;
-    Eigen::Vector3f llo, lhi, rlo, rhi;
-    if (!consistent(n.left, ls, ld, llo, lhi, tagged) ||
-        !consistent(n.right, rs, rd, rlo, rhi, tagged))
-      return false;
-    const bool dead_here = tagged || n.point_deleted;
-    size = 1 + ls + rs;
-    dead = (dead_here ? 1 : 0) + ld + rd;
-    lo = llo.cwiseMin(rlo);
-    hi = lhi.cwiseMax(rhi);
-    if (!dead_here) {
-      lo = lo.cwiseMin(n.point);
-      hi = hi.cwiseMax(n.point);
+    if (n.leaf()) {
+      if (n.left != kNone || n.right != kNone || n.size > kBucket || n.subtree_deleted) return false;
+      size = n.size;
+      const Slot* b = bucketOf(n);
+      for (std::uint32_t j = 0; j < n.size; ++j) {
+        if (tagged || b[j].deleted) {
+          ++dead;
+          continue;
+        }
+        lo = lo.cwiseMin(b[j].point);
+        hi = hi.cwiseMax(b[j].point);
+      }
+    } else {
+      const bool below = tagged || n.subtree_deleted;
+      std::uint32_t ls, ld, rs, rd;
+      Eigen::Vector3f llo, lhi, rlo, rhi;
+      if (!consistent(n.left, ls, ld, llo, lhi, below) ||
+          !consistent(n.right, rs, rd, rlo, rhi, below))
+        return false;
+      size = ls + rs;
+      dead = ld + rd;
+      lo = llo.cwiseMin(rlo);
+      hi = lhi.cwiseMax(rhi);
     }
-    if (tagged && !n.subtree_deleted) return true;  // below a tag: stale fields are allowed
+    if (tagged) return true;
     const bool empty = dead == size;
     return n.size == size && n.deleted == dead &&
            (empty ? n.box_min.x() == kInf : (n.box_min == lo && n.box_max == hi));
@@ -401,13 +527,17 @@ struct IkdTree::Impl {
     return c == kNone ? kInf : squaredDistanceToBox(q, nodes[c].box_min, nodes[c].box_max);
   }
 
-  // Visits the nearer child (by live bounding box) first; an empty box is infinitely far and the
-  // bound is finite, so lazily tagged sub-trees are never entered.
+  // Scans a leaf, or visits the nearer child (by live bounding box) first; an empty box is
+  // infinitely far and the bound is finite, so lazily tagged sub-trees are never entered.
   void knn(std::int32_t i, KnnQuery& s) const {
     const Node& n = nodes[i];
-    if (!n.point_deleted) {
-      const float d2 = (n.point - s.q).squaredNorm();
-      if (d2 <= s.worst) s.offer(n.point, d2);
+    if (n.leaf()) {
+      const Slot* b = bucketOf(n);
+      for (std::uint32_t j = 0; j < n.size; ++j) {
+        const float d2 = (b[j].point - s.q).squaredNorm();
+        if (d2 <= s.worst && !b[j].deleted) s.offer(b[j].point, d2);
+      }
+      return;
     }
     std::int32_t near = n.left, far = n.right;
     float near_d2 = boxDistance(near, s.q), far_d2 = boxDistance(far, s.q);
@@ -433,7 +563,8 @@ void IkdTree::build(const std::vector<Eigen::Vector3f>& points) {
   pts.reserve(points.size());
   for (const auto& p : points)
     if (isFinite(p)) pts.push_back(p);
-  impl_->nodes.reserve(pts.size());
+  impl_->nodes.reserve(pts.size() / 3 + 1);
+  impl_->slots.reserve((pts.size() / Impl::kLeafTarget + 1) * Impl::kBucket * 2);
   impl_->root = impl_->buildRange(pts, 0, pts.size());
 }
 
@@ -492,9 +623,12 @@ std::size_t IkdTree::size() const { return impl_->live(impl_->root); }
 std::size_t IkdTree::nodeCount() const { return impl_->sizeOf(impl_->root); }
 std::size_t IkdTree::rebuildCount() const { return impl_->rebuilds; }
 std::size_t IkdTree::memoryBytes() const {
-  return sizeof(Impl) + impl_->nodes.capacity() * sizeof(Impl::Node) +
-         (impl_->free_list.capacity() + impl_->path.capacity()) * sizeof(std::int32_t) +
-         impl_->scratch.capacity() * sizeof(Eigen::Vector3f);
+  const Impl& m = *impl_;
+  return sizeof(Impl) + m.nodes.capacity() * sizeof(Impl::Node) +
+         m.slots.capacity() * sizeof(Impl::Slot) +
+         (m.free_nodes.capacity() + m.free_buckets.capacity() + m.path.capacity()) *
+             sizeof(std::int32_t) +
+         m.scratch.capacity() * sizeof(Eigen::Vector3f);
 }
 
 bool IkdTree::checkInvariants() const {
@@ -512,7 +646,9 @@ std::vector<Eigen::Vector3f> IkdTree::points() const {
 
 void IkdTree::clear() {
   impl_->nodes = {};
-  impl_->free_list = {};
+  impl_->slots = {};
+  impl_->free_nodes = {};
+  impl_->free_buckets = {};
   impl_->scratch = {};
   impl_->root = kNone;
 }

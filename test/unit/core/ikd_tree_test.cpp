@@ -308,20 +308,23 @@ TEST(IkdTree, ThinningAfterUnthinnedBuildKeepsTheBestPointOnly) {
 TEST(IkdTree, InsertIntoDeletedRegionsDoesNotResurrectPoints) {
   std::mt19937 rng(21);
   Cloud all = randomCloud(20000, 10.0f, rng);
-  IkdTree tree(noThinning());
+  IkdTreeConfig config = noThinning();
+  config.min_rebuild_size = 1024;  // keep deleted sub-trees tagged instead of rebuilding them
+  IkdTree tree(config);
   tree.build(all);
-  std::uniform_real_distribution<float> u(-9.0f, 7.5f);
+  std::uniform_real_distribution<float> u(-9.0f, 4.0f);
   std::vector<Box3> boxes;
   for (int j = 0; j < 30; ++j) {
     Box3 box;
     box.min = {u(rng), u(rng), u(rng)};
-    box.max = box.min + Eigen::Vector3f::Constant(1.5f);
+    box.max = box.min + Eigen::Vector3f::Constant(5.0f);
     const Cloud kept = filterOutside(all, box);
     EXPECT_EQ(tree.deleteBox(box), all.size() - kept.size());
     all = kept;
     boxes.push_back(box);
   }
-  std::uniform_real_distribution<float> unit(0.0f, 1.5f);
+  EXPECT_TRUE(tree.checkInvariants());
+  std::uniform_real_distribution<float> unit(0.0f, 5.0f);
   Cloud fresh;
   for (int j = 0; j < 6000; ++j) {
     const Box3& box = boxes[j % boxes.size()];
