@@ -125,8 +125,10 @@ TEST_F(NodeOutputs, OdometryTfMapAndServices) {
   }
   const double rms = std::sqrt(sum_sq / odometry.size());
   std::printf("odometry position error: rms %.3f m, max %.3f m\n", rms, max_error);
-  EXPECT_LT(rms, 0.15);
-  EXPECT_LT(max_error, 0.4);
+  // Offline (run_bag) on the same recording: rms 0.016 m, max 0.034 m; the margin covers
+  // real-time playback on a loaded machine.
+  EXPECT_LT(rms, 0.06);
+  EXPECT_LT(max_error, 0.15);
   const auto& covariance = odometry.back().pose.covariance;
   for (int i = 0; i < 6; ++i) EXPECT_GT(covariance[i * 7], 0.0) << "pose covariance diagonal " << i;
 

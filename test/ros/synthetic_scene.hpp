@@ -71,16 +71,17 @@ struct Box {
 };
 
 inline const Box& room() {
-  static const Box box{{-8.0, -7.0, -2.0}, {12.0, 9.0, 4.0}};
+  static const Box box{{-8.0, -7.0, -1.5}, {12.0, 9.0, 2.5}};
   return box;
 }
 
 inline const std::vector<Box>& obstacles() {
-  static const std::vector<Box> boxes = {{{3.0, 3.0, -2.0}, {4.0, 4.0, 4.0}},
-                                         {{-4.0, -5.0, -2.0}, {-3.0, -4.0, 4.0}},
-                                         {{6.0, -4.0, -2.0}, {7.0, -3.0, 4.0}},
-                                         {{0.0, 5.0, -2.0}, {2.0, 6.0, -1.0}},
-                                         {{-6.0, 2.0, -2.0}, {-5.0, 3.5, 1.0}}};
+  // Floor and ceiling are near enough for the +-15 deg beams to see both (z observability).
+  static const std::vector<Box> boxes = {{{3.0, 3.0, -1.5}, {4.0, 4.0, 2.5}},
+                                         {{-4.0, -5.0, -1.5}, {-3.0, -4.0, 2.5}},
+                                         {{6.0, -4.0, -1.5}, {7.0, -3.0, 2.5}},
+                                         {{0.0, 5.0, -1.5}, {2.0, 6.0, -0.5}},
+                                         {{-6.0, 2.0, -1.5}, {-5.0, 3.5, 1.0}}};
   return boxes;
 }
 
