@@ -42,7 +42,7 @@ if(CATKIN_ENABLE_TESTING)
     DEPENDS make_test_bag COMMENT "Writing the synthetic test recording")
   add_custom_target(pwlio_test_bag DEPENDS ${PWLIO_TEST_BAG})
 
-  foreach(checker node_outputs bad_input)
+  foreach(checker node_outputs bad_input shutdown_save)
     add_executable(test_${checker} EXCLUDE_FROM_ALL
       ${PROJECT_SOURCE_DIR}/test/ros/${checker}_check.cpp)
     target_include_directories(test_${checker} SYSTEM PRIVATE ${GTEST_INCLUDE_DIRS})
@@ -57,6 +57,8 @@ if(CATKIN_ENABLE_TESTING)
     DEPENDENCIES test_node_outputs pwlio_test_bag lio_node)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/nodelet.test ARGS bag:=${PWLIO_TEST_BAG}
     DEPENDENCIES test_node_outputs pwlio_test_bag pointwise_lio_nodelet)
+  add_rostest(${PROJECT_SOURCE_DIR}/test/ros/shutdown_save.test ARGS bag:=${PWLIO_TEST_BAG}
+    DEPENDENCIES test_shutdown_save pwlio_test_bag lio_node)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/bad_input.test
     DEPENDENCIES test_bad_input lio_node)
 endif()
