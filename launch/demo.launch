@@ -1,5 +1,7 @@
 <?xml version="1.0"?>
-<!-- Simulated recordings: roslaunch pointwise_lio demo.launch extra_params:=REC/pointwise_lio.yaml, then rosbag play --clock REC/*.bag.
+<!-- Simulated recordings (scripts/simulate): start this with
+       extra_params:=REC/pointwise_lio.yaml (the recording's topics, extrinsic and IMU settings),
+     then play REC's bag with its clock (rosbag play, clock option). Add rviz:=true for the view.
      roslaunch pointwise_lio demo.launch [mode:=nodelet] [imu_topic:=...] [lidar_topic:=...]
        [output_dir:=DIR] [use_sim_time:=true] [rviz:=true]
      Parameters: config/demo.yaml (docs/sensors/demo.md). -->
@@ -12,7 +14,7 @@
   <arg name="extra_params" default="" doc="parameter file loaded after the setup config"/>
   <arg name="output_dir" default="" doc="save map.pcd and trajectory.tum here on shutdown"/>
   <arg name="use_sim_time" default="true"/>
-  <arg name="rviz" default="true"/>
+  <arg name="rviz" default="false"/>
 
   <include file="$(find pointwise_lio)/launch/lio.launch">
     <arg name="config" value="$(find pointwise_lio)/config/demo.yaml"/>
