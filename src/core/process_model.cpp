@@ -77,7 +77,11 @@ void PointwiseEkf::reset(const State& x, const StateCovariance& P) {
 void PointwiseEkf::propagate(double dt, const ProcessNoise& noise) {
   if (!(dt > 0.0)) return;
   const TransitionBlocks F = transitionBlocks(x_, dt);
-  x_ = predictState(x_, dt);
+  // Mean: as predictState, reusing Exp(omega dt) = F.rot_rot^T.
+  const Eigen::Vector3d a_world = x_.R_world_imu * x_.acc_imu + x_.gravity_world;
+  x_.p_world_imu += x_.v_world * dt + 0.5 * a_world * dt * dt;
+  x_.v_world += a_world * dt;
+  x_.R_world_imu = so3::normalize(x_.R_world_imu * F.rot_rot.transpose());
   propagateCovariance(F, noise, P_);
 }
 

@@ -57,9 +57,15 @@ Eigen::Matrix3d rightJacobianInverse(const Eigen::Vector3d& phi) {
 }
 
 Eigen::Matrix3d normalize(const Eigen::Matrix3d& R) {
-  Eigen::Quaterniond q(R);
-  q.normalize();
-  return q.toRotationMatrix();
+  // One Newton step towards the polar factor, R (3 I - R^T R) / 2: exact to first order in the
+  // orthogonality error, which a product of exact rotations keeps near machine precision.
+  const Eigen::Matrix3d E = R.transpose() * R;
+  if ((E - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6) {
+    Eigen::Quaterniond q(R);  // far off: project properly
+    q.normalize();
+    return q.toRotationMatrix();
+  }
+  return 0.5 * R * (3.0 * Eigen::Matrix3d::Identity() - E);
 }
 
 }  // namespace pointwise_lio::core::so3

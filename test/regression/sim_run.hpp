@@ -69,8 +69,10 @@ inline double alignedRms(const std::vector<Eigen::Vector3d>& est,
 }
 
 /// `errors_out` (optional) receives (t, unaligned position error) per odometry.
+/// `scan_cpu_ms_out` (optional) receives each scan's cpu_ms.
 inline RunScore runPipeline(const sim::Recording& rec, const core::PipelineConfig& config,
-                            std::vector<std::pair<double, double>>* errors_out = nullptr) {
+                            std::vector<std::pair<double, double>>* errors_out = nullptr,
+                            std::vector<double>* scan_cpu_ms_out = nullptr) {
   core::Pipeline pipeline(config);
   std::vector<core::Odometry> odometry;
   RunScore score;
@@ -81,6 +83,7 @@ inline RunScore runPipeline(const sim::Recording& rec, const core::PipelineConfi
       score.points_fused += s.points_fused;
       score.saturated_gyro += s.saturated_gyro_channels;
       score.cpu_ms_per_scan += s.cpu_ms;
+      if (scan_cpu_ms_out) scan_cpu_ms_out->push_back(s.cpu_ms);
     }
   };
   std::size_t next_scan = 0;
