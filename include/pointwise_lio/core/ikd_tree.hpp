@@ -49,18 +49,20 @@ class IkdTree {
 
   /// Replaces the content with a balanced tree of `points` (no thinning).
   void build(const std::vector<Eigen::Vector3f>& points);
-  /// Inserts points with voxel thinning; returns how many were actually added.
+  /// Inserts points with voxel thinning; returns how many were stored (a point that replaces a
+  /// worse one in its voxel counts; a dropped or non-finite point does not).
   std::size_t insert(const std::vector<Eigen::Vector3f>& points);
   /// Lazily deletes every point inside `box`; returns how many were deleted.
   std::size_t deleteBox(const Box3& box);
   /// Deletes every point outside `box` (the local-map window); returns how many.
   std::size_t deleteOutside(const Box3& box);
   /// Up to k nearest live points with squared distance <= max_distance_m^2, nearest first.
+  /// Const and stateless: any number of threads may search at once (not during a mutation).
   void knn(const Eigen::Vector3f& query, int k, float max_distance_m,
            std::vector<Neighbor>& out) const;
 
   std::size_t size() const;           ///< live points
-  std::size_t nodeCount() const;      ///< nodes incl. lazily deleted ones not yet removed
+  std::size_t nodeCount() const;      ///< stored points incl. lazily deleted ones not yet removed
   std::size_t rebuildCount() const;   ///< partial rebuilds done so far
   std::size_t memoryBytes() const;    ///< heap held by the tree (node arena and scratch)
   std::vector<Eigen::Vector3f> points() const;  ///< all live points
