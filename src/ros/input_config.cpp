@@ -2,6 +2,7 @@
 #include "pointwise_lio/ros/input_config.hpp"
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -99,9 +100,44 @@ const ImuPreset* findImuPreset(const std::string& name) {
   return nullptr;
 }
 
+namespace {
+
+// lidar/extrinsic_quaternion_xyzw or lidar/extrinsic_rpy -> lidar/extrinsic_rotation.
+void applyExtrinsicRotation(ParamTree& tree, core::LidarConfig& lidar) {
+  ExtrinsicRotationInput alt;
+  loadParams(tree, alt, "lidar/");
+  const int given = tree.has("lidar/extrinsic_rotation") + !alt.quaternion_xyzw.empty() +
+                    !alt.rpy.empty();
+  require(given <= 1, "lidar/extrinsic_rotation", given,
+          "only one of extrinsic_rotation, extrinsic_quaternion_xyzw, extrinsic_rpy");
+  Eigen::Matrix3d R;
+  if (!alt.quaternion_xyzw.empty()) {
+    const auto& q = alt.quaternion_xyzw;
+    require(q.size() == 4, "lidar/extrinsic_quaternion_xyzw", q.size(), "4 values [x, y, z, w]");
+    const Eigen::Quaterniond quat(q[3], q[0], q[1], q[2]);
+    require(std::isfinite(quat.norm()) && quat.norm() > 0.5 && quat.norm() < 1.5,
+            "lidar/extrinsic_quaternion_xyzw", quat.norm(), "a unit quaternion (norm near 1)");
+    R = quat.normalized().toRotationMatrix();
+  } else if (!alt.rpy.empty()) {
+    const auto& a = alt.rpy;
+    require(a.size() == 3, "lidar/extrinsic_rpy", a.size(), "3 values [roll, pitch, yaw] in rad");
+    R = (Eigen::AngleAxisd(a[2], Eigen::Vector3d::UnitZ()) *
+         Eigen::AngleAxisd(a[1], Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(a[0], Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
+  } else {
+    return;
+  }
+  lidar.extrinsic_rotation.assign(9, 0.0);
+  Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(lidar.extrinsic_rotation.data()) = R;
+}
+
+}  // namespace
+
 void loadConfigs(ParamTree& tree, core::PipelineConfig& pipeline, InputConfig& input) {
   loadParams(tree, pipeline);
   loadParams(tree, input);
+  applyExtrinsicRotation(tree, pipeline.lidar);
   input.validate();
   // The preset fills the ranges not given explicitly; it is recorded in the tree as their
   // origin, so the start-up listing says where the values came from.

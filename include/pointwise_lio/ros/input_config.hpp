@@ -80,6 +80,21 @@ struct InputConfig {
   void validate() const;
 };
 
+/// Alternatives to lidar/extrinsic_rotation (a row-major matrix), read from the same "lidar/"
+/// section: give at most one of the three. loadConfigs() converts them into the matrix.
+struct ExtrinsicRotationInput {
+  /// Hamilton quaternion in ROS / TUM order [qx, qy, qz, qw]; normalised on load.
+  std::vector<double> quaternion_xyzw;
+  /// [roll, pitch, yaw] in rad, R = Rz(yaw) Ry(pitch) Rx(roll) (ROS fixed-axis convention).
+  std::vector<double> rpy;
+
+  template <class V>
+  void visit(V& v) {
+    v("extrinsic_quaternion_xyzw", quaternion_xyzw, "", "T_imu_lidar rotation [qx, qy, qz, qw]");
+    v("extrinsic_rpy", rpy, "rad", "T_imu_lidar rotation [roll, pitch, yaw], Rz Ry Rx");
+  }
+};
+
 /// A known IMU's per-axis full scale.
 struct ImuPreset {
   std::string name;
@@ -92,8 +107,9 @@ const std::vector<ImuPreset>& imuPresets();
 /// nullptr when unknown ("none" is not a preset).
 const ImuPreset* findImuPreset(const std::string& name);
 
-/// Loads `pipeline` and `input` from `tree`, applies input.imu_input.preset to pipeline.imu
-/// unless imu/gyro_range / imu/accel_range are in the tree, and validates both (throws
+/// Loads `pipeline` and `input` from `tree`, converts lidar/extrinsic_quaternion_xyzw or
+/// lidar/extrinsic_rpy into lidar/extrinsic_rotation, applies input.imu_input.preset to
+/// pipeline.imu unless imu/gyro_range / imu/accel_range are in the tree, and validates both (throws
 /// core::ConfigError or ParamError). Unknown keys are not checked here: call
 /// tree.requireNoUnknownKeys() once every struct sharing the tree is loaded.
 void loadConfigs(ParamTree& tree, core::PipelineConfig& pipeline, InputConfig& input);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <xmlrpcpp/XmlRpcValue.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -163,6 +164,42 @@ TEST(Params, ImuPresetSetsRangesUnlessGivenExplicitly) {
   ParamTree bad;
   bad.set("imu_input/preset=adis");
   EXPECT_NE(errorOf([&] { loadConfigs(bad, p2, input); }).find("imu_input/preset"),
+            std::string::npos);
+}
+
+TEST(Params, ExtrinsicRotationAsQuaternionOrRpy) {
+  const Eigen::Matrix3d expected =
+      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  for (const char* assignment : {"lidar/extrinsic_quaternion_xyzw=[0, 0, 0.7071067811865476, "
+                                 "0.7071067811865476]",
+                                 "lidar/extrinsic_rpy=[0, 0, 1.5707963267948966]"}) {
+    ParamTree tree;
+    tree.set(assignment);
+    core::PipelineConfig pipeline;
+    InputConfig input;
+    loadConfigs(tree, pipeline, input);
+    tree.requireNoUnknownKeys();
+    EXPECT_TRUE(pipeline.lidar.R_imu_lidar().isApprox(expected, 1e-12)) << assignment;
+  }
+  // rpy order: R = Rz(yaw) Ry(pitch) Rx(roll).
+  ParamTree tree;
+  tree.set("lidar/extrinsic_rpy=[0.1, 0.2, 0.3]");
+  core::PipelineConfig pipeline;
+  InputConfig input;
+  loadConfigs(tree, pipeline, input);
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
+  EXPECT_TRUE(pipeline.lidar.R_imu_lidar().isApprox(R, 1e-12));
+  ParamTree both;
+  both.set("lidar/extrinsic_rpy=[0, 0, 1]");
+  both.set("lidar/extrinsic_rotation=[1, 0, 0, 0, 1, 0, 0, 0, 1]");
+  EXPECT_NE(errorOf([&] { loadConfigs(both, pipeline, input); }).find("only one of"),
+            std::string::npos);
+  ParamTree bad;
+  bad.set("lidar/extrinsic_quaternion_xyzw=[0, 0, 1]");
+  EXPECT_NE(errorOf([&] { loadConfigs(bad, pipeline, input); }).find("4 values"),
             std::string::npos);
 }
 
