@@ -142,9 +142,11 @@ int main(int argc, char** argv) {
               scans, per_scan, config.voxel_size_m, k, max_d);
   std::printf("tree: balance_alpha %.2f, delete_alpha %.2f, min_rebuild_size %zu\n",
               config.balance_alpha, config.delete_alpha, config.min_rebuild_size);
-  std::printf("map: %zu live points, %zu stored (max %zu), %zu partial rebuilds, %.1f MB (%.0f B/pt)\n",
-              tree.size(), tree.nodeCount(), max_nodes, tree.rebuildCount(),
-              1e-6 * tree.memoryBytes(), double(tree.memoryBytes()) / double(tree.size()));
+  const double bytes = static_cast<double>(tree.memoryBytes());
+  std::printf("map: %zu live points, %zu stored (max %zu), %zu partial rebuilds, "
+              "%.1f MB (%.0f B/pt)\n",
+              tree.size(), tree.nodeCount(), max_nodes, tree.rebuildCount(), 1e-6 * bytes,
+              bytes / static_cast<double>(std::max<std::size_t>(tree.size(), 1)));
   std::printf("ikd insert (thinned):  %8.3f ms/scan  %6.2f Mpts/s offered, %zu kept\n",
               1e3 * insert_t.total / scans, 1e-6 * offered / insert_t.total, inserted);
   std::printf("ikd window delete:     %8.3f ms/move  %zu moves, %zu points removed\n",

@@ -473,7 +473,8 @@ struct IkdTree::Impl {
     if (i == kNone) return true;
     const Node& n = nodes[i];
     if (n.leaf()) {
-      if (n.left != kNone || n.right != kNone || n.size > kBucket || n.subtree_deleted) return false;
+      const bool malformed = n.left != kNone || n.right != kNone || n.size > kBucket;
+      if (malformed || n.subtree_deleted) return false;
       size = n.size;
       const Slot* b = bucketOf(n);
       for (std::uint32_t j = 0; j < n.size; ++j) {
