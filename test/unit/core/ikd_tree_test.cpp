@@ -9,6 +9,7 @@
 #include <map>
 #include <random>
 #include <stdexcept>
+#include <thread>
 #include <tuple>
 
 namespace pointwise_lio::core {
@@ -389,6 +390,33 @@ TEST(IkdTree, MemoryStaysBoundedUnderMovingWindow) {
   EXPECT_LT(static_cast<double>(max_bytes_late), 4.0 * 64.0 * voxels_in_window);
   EXPECT_GT(tree.rebuildCount(), 0u);
   for (const auto& p : tree.points()) EXPECT_GT(p.x(), 0.5f * 299 - half - 1e-3f);
+}
+
+// knn() is const and stateless: concurrent searches (the pipeline may fan out over points) must
+// give exactly the single-threaded results.
+TEST(IkdTree, ConcurrentSearchesMatchSequentialOnes) {
+  std::mt19937 rng(31);
+  IkdTree tree;
+  tree.insert(planarCloud(20000, rng));
+  const Cloud queries = planarCloud(4000, rng);  // on the surfaces, as the pipeline's are
+  std::vector<std::vector<Neighbor>> sequential(queries.size()), parallel(queries.size());
+  for (std::size_t j = 0; j < queries.size(); ++j) tree.knn(queries[j], 5, 1.5f, sequential[j]);
+  std::vector<std::thread> workers;
+  for (std::size_t t = 0; t < 4; ++t) {
+    workers.emplace_back([&, t] {
+      for (std::size_t j = t; j < queries.size(); j += 4)
+        tree.knn(queries[j], 5, 1.5f, parallel[j]);
+    });
+  }
+  for (auto& w : workers) w.join();
+  std::size_t found = 0;
+  for (std::size_t j = 0; j < queries.size(); ++j) {
+    ASSERT_EQ(parallel[j].size(), sequential[j].size()) << "query " << j;
+    for (std::size_t i = 0; i < sequential[j].size(); ++i)
+      EXPECT_EQ(parallel[j][i].point, sequential[j][i].point);
+    found += sequential[j].size();
+  }
+  EXPECT_GT(found, 3 * queries.size()) << "the queries should mostly find neighbours";
 }
 
 TEST(IkdTree, ClearAndMoveKeepAWorkingTree) {
