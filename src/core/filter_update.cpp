@@ -41,6 +41,8 @@ ImuUpdateResult PointwiseEkf::updateImu(const Eigen::Vector3d& gyro, const Eigen
       ++result.accel_used;
     }
   }
+  // Rank-1 downdates are symmetric only up to rounding; re-symmetrise at the IMU rate.
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
   return result;
 }
 
