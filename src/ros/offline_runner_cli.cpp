@@ -103,9 +103,9 @@ std::string statsToJson(const RunnerStats& s) {
       << "  \"wall_seconds\": " << number(s.wall_seconds) << ",\n"
       << "  \"duration_s\": " << number(s.duration_s) << ",\n"
       << "  \"real_time_factor\": " << number(s.real_time_factor) << ",\n"
-      << "  \"scan_cpu_ms\": {\"p50\": " << number(s.scan_cpu_ms_p50)
-      << ", \"p95\": " << number(s.scan_cpu_ms_p95) << ", \"max\": " << number(s.scan_cpu_ms_max)
-      << "},\n"
+      << "  \"scan_cpu_ms_p50\": " << number(s.scan_cpu_ms_p50) << ",\n"
+      << "  \"scan_cpu_ms_p95\": " << number(s.scan_cpu_ms_p95) << ",\n"
+      << "  \"scan_cpu_ms_max\": " << number(s.scan_cpu_ms_max) << ",\n"
       << "  \"peak_rss_mb\": " << number(s.peak_rss_mb) << ",\n"
       << "  \"map_points\": " << s.map_points << ",\n"
       << "  \"init_status\": " << jsonString(s.init_status) << ",\n"

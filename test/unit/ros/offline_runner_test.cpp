@@ -141,7 +141,7 @@ TEST(OfflineRunner, RunsASyntheticLivoxBagAndWritesItsOutputs) {
   EXPECT_NE(json.find("\"scans\": 10,"), std::string::npos) << json;
   EXPECT_NE(json.find("\"imu_samples\": 200,"), std::string::npos);
   EXPECT_NE(json.find("\"real_time_factor\": "), std::string::npos);
-  EXPECT_NE(json.find("\"p95\": "), std::string::npos);
+  EXPECT_NE(json.find("\"scan_cpu_ms_p95\": "), std::string::npos);
   EXPECT_EQ(readFile(dir + "/map.pcd").rfind("# .PCD v0.7", 0), 0u);
   EXPECT_GT(stats.cpu_seconds, 0.0);
   EXPECT_GT(stats.peak_rss_mb, 1.0);
