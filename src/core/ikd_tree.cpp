@@ -1,12 +1,13 @@
 // Incremental k-d tree, written for this project from the ikd-Tree paper (Cai, Xu, Zhang 2021).
 //
-// Nodes live in one arena (indices, free list). Every node keeps the counts and the bounding box
-// of the live points of its sub-tree, so that searches and box deletes prune on boxes alone; the
-// split axis only steers where an insert goes, correctness never depends on it (which is what
-// lets voxel thinning move a point in place). Deletion is lazy: a point is flagged, a whole
-// sub-tree inside a delete box gets one tag that is pushed down to the children only when an
-// insert walks through it. A sub-tree whose balance or deleted fraction crosses the alpha
-// thresholds is rebuilt from its live points, which removes deleted nodes. See docs/KDTREE.md.
+// Points live in leaf buckets; internal nodes split on an axis. Nodes and buckets sit in two
+// arenas (indices, free lists). Every node keeps the counts and the bounding box of the live
+// points of its sub-tree, so that searches and box deletes prune on boxes alone; the split only
+// steers where an insert goes, correctness never depends on it (which is what lets voxel
+// thinning move a point in place). Deletion is lazy: a whole sub-tree inside a delete box gets
+// one tag that is pushed down to the children only when an insert walks through it; a leaf the
+// delete reaches drops its deleted points at once. A sub-tree whose balance or deleted fraction
+// crosses the alpha thresholds is rebuilt from its live points. See docs/KDTREE.md.
 #include "pointwise_lio/core/ikd_tree.hpp"
 
 #include <algorithm>
@@ -398,7 +399,8 @@ struct IkdTree::Impl {
     visitBox(n.left, box, visit);
     visitBox(n.right, box, visit);
   }
-  // Voxel thinning: the voxel keeps the point nearest its centre. Returns true if p was added.
+
+  // Voxel thinning: the voxel keeps the point nearest its centre. Returns true if p was stored.
   bool insertThinned(const Eigen::Vector3f& p) {
     const float v = static_cast<float>(config.voxel_size_m);
     if (v <= 0.0f) {
