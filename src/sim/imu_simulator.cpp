@@ -11,7 +11,12 @@ namespace {
 
 constexpr std::uint64_t kImuStream = 1;
 
-Eigen::Vector3d normal3(Random& rng) { return Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()); }
+/// Three draws in a fixed order (function arguments have no evaluation order).
+Eigen::Vector3d normal3(Random& rng) {
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) v[i] = rng.normal();
+  return v;
+}
 
 Eigen::Vector3d clip(const Eigen::Vector3d& v, double range) {
   if (range <= 0.0) return v;
@@ -23,7 +28,8 @@ Eigen::Vector3d clip(const Eigen::Vector3d& v, double range) {
 void simulateImu(const SimConfig& config, const Trajectory& trajectory, Recording& out) {
   Random rng(config.seed, kImuStream);
   const double dt = 1.0 / config.imu_rate_hz;
-  const auto count = static_cast<std::int64_t>(std::floor(config.duration_s * config.imu_rate_hz + 1e-9)) + 1;
+  const auto count =
+      static_cast<std::int64_t>(std::floor(config.duration_s * config.imu_rate_hz + 1e-9)) + 1;
   const bool noisy = !config.noise_free;
   Eigen::Vector3d b_gyro = Eigen::Vector3d::Zero(), b_accel = Eigen::Vector3d::Zero();
   if (noisy) {
@@ -56,7 +62,8 @@ void simulateImu(const SimConfig& config, const Trajectory& trajectory, Recordin
     // Timing options draw from the same stream only when enabled (default output unchanged).
     double stamp = pose.t;
     if (config.imu_time_jitter_s > 0.0) {
-      const double jitter = std::clamp(config.imu_time_jitter_s * rng.normal(), -0.4 * dt, 0.4 * dt);
+      const double jitter =
+          std::clamp(config.imu_time_jitter_s * rng.normal(), -0.4 * dt, 0.4 * dt);
       stamp = std::max(pose.t + jitter, last_stamp + 1e-6);
     }
     if (config.imu_dropout_probability > 0.0 && rng.uniform() < config.imu_dropout_probability) {

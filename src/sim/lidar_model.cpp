@@ -181,10 +181,12 @@ void LidarModel::livoxRays(std::int64_t index, std::vector<LidarRay>& rays) cons
       const double a = 2.0 * kPi * 1220.7 * t, b = 2.0 * kPi * 1530.3 * t + 0.9 * line;
       const double ux = 0.5 * (std::cos(a) + std::cos(b));
       const double uy = 0.5 * (std::sin(a) - std::sin(b));
-      ray.direction_lidar = direction(35.2 * kDeg * ux, 38.6 * kDeg * uy + (line - 2.5) * 0.4 * kDeg);
+      const double line_offset = (line - 2.5) * 0.4 * kDeg;
+      ray.direction_lidar = direction(35.2 * kDeg * ux, 38.6 * kDeg * uy + line_offset);
     } else {
       const double azimuth = 2.0 * kPi * (93.7 * t + 0.25 * line);
-      const double elevation = (22.5 + 29.5 * std::sin(2.0 * kPi * 1117.3 * t + 1.3 * line)) * kDeg;
+      const double nod = std::sin(2.0 * kPi * 1117.3 * t + 1.3 * line);
+      const double elevation = (22.5 + 29.5 * nod) * kDeg;
       ray.direction_lidar = direction(azimuth, elevation);
     }
   }

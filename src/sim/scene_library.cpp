@@ -97,10 +97,14 @@ Scene makeWarehouse() {
     }
   }
   for (double x : {-27.5, 27.5}) {  // pillars beyond the track ends
-    for (double y : {-12.0, 0.0, 12.0}) p.push_back(Primitive::cylinder(Vector2d(x, y), 0, 10, 0.3, 160));
+    for (double y : {-12.0, 0.0, 12.0}) {
+      p.push_back(Primitive::cylinder(Vector2d(x, y), 0, 10, 0.3, 160));
+    }
   }
   for (double x : {-15.0, -5.0, 5.0, 15.0}) {
-    for (double y : {-16.8, 16.8}) p.push_back(Primitive::cylinder(Vector2d(x, y), 0, 10, 0.3, 160));
+    for (double y : {-16.8, 16.8}) {
+      p.push_back(Primitive::cylinder(Vector2d(x, y), 0, 10, 0.3, 160));
+    }
   }
   const double pallets[][3] = {{-26, -17, 0.4}, {25, 17, 0.7}, {-25, 16, 1.0}, {26, -16, 0.5}};
   for (const auto& b : pallets) {

@@ -1,5 +1,6 @@
 // The named trajectories. Each follows the scene's track (counter-clockwise from
 // trackPoint(theta = 0)) at its own speed, with its own height and small motions on top.
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -86,7 +87,9 @@ void aggressive(TrajectoryShape& t, double s_end) {
 
 /// Periodic over the recording so that the end pose equals the start pose.
 void loop(TrajectoryShape& t, double s_end) {
-  auto periodic = [s_end](double freq_hz) { return std::max(1.0, std::round(freq_hz * s_end)) / s_end; };
+  auto periodic = [s_end](double freq_hz) {
+    return std::max(1.0, std::round(freq_hz * s_end)) / s_end;
+  };
   t.z.constant(1.2).sinusoid(0.02, periodic(1.8));
   t.pitch.sinusoid(0.03, periodic(0.3));
   t.roll.sinusoid(0.03, periodic(0.4));

@@ -39,7 +39,8 @@ BagDescription describe(const Recording& rec, const BagOptions& o) {
                      "timestamp float64 @24 (absolute s), ring uint16 @32; point_step 48";
   } else if (o.livox_custom_msg) {
     const int driver = o.livox_driver != 0 ? o.livox_driver : (rec.lidar.rings == 6 ? 1 : 2);
-    d.cloud_message_type = driver == 1 ? "livox_ros_driver/CustomMsg" : "livox_ros_driver2/CustomMsg";
+    d.cloud_message_type =
+        driver == 1 ? "livox_ros_driver/CustomMsg" : "livox_ros_driver2/CustomMsg";
     d.time_field = "offset_time";
     d.cloud_layout = "Livox CustomMsg: timebase uint64 ns (first point), points with "
                      "offset_time uint32 ns, x y z float32, reflectivity tag line uint8";

@@ -1,6 +1,7 @@
 // scripts/simulate: a simulated recording folder (data.bag, ground_truth.tum, meta.yaml,
 // pointwise_lio.yaml). `simulate --help` lists the options; docs/SIMULATOR.md explains them.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -59,36 +60,57 @@ void parseExtrinsic(const std::string& text, sim::SimConfig& c) {
   c.q_imu_lidar = Eigen::Quaterniond(v[6], v[3], v[4], v[5]).normalized();
 }
 
-using Setter = std::function<void(Options&, const std::string&)>;
+using Setter = std::function<void(Options&, const std::string& flag, const std::string& value)>;
+using Config = sim::SimConfig;
+
+Setter real(double Config::*field) {
+  return [field](Options& o, const std::string& flag, const std::string& v) {
+    o.config.*field = number(flag, v);
+  };
+}
+
+Setter text(std::string Config::*field) {
+  return [field](Options& o, const std::string&, const std::string& v) { o.config.*field = v; };
+}
 
 const std::map<std::string, Setter>& valueFlags() {
   static const std::map<std::string, Setter> flags = {
-      {"--scene", [](Options& o, const std::string& v) { o.config.scene = v; }},
-      {"--trajectory", [](Options& o, const std::string& v) { o.config.trajectory = v; }},
-      {"--lidar", [](Options& o, const std::string& v) { o.config.lidar = v; }},
-      {"--duration", [](Options& o, const std::string& v) { o.config.duration_s = number("--duration", v); }},
-      {"--seed", [](Options& o, const std::string& v) { o.config.seed = std::stoull(v); }},
-      {"--output", [](Options& o, const std::string& v) { o.output = v; }},
-      {"--static-start", [](Options& o, const std::string& v) { o.config.static_start_s = number("--static-start", v); }},
-      {"--imu-rate", [](Options& o, const std::string& v) { o.config.imu_rate_hz = number("--imu-rate", v); }},
-      {"--gyro-range", [](Options& o, const std::string& v) { o.config.gyro_range_rad_s = number("--gyro-range", v); }},
-      {"--accel-range", [](Options& o, const std::string& v) { o.config.accel_range_m_s2 = number("--accel-range", v); }},
-      {"--gyro-noise", [](Options& o, const std::string& v) { o.config.gyro_noise_rad_s = number("--gyro-noise", v); }},
-      {"--accel-noise", [](Options& o, const std::string& v) { o.config.accel_noise_m_s2 = number("--accel-noise", v); }},
-      {"--gyro-bias-walk", [](Options& o, const std::string& v) { o.config.gyro_bias_walk = number("--gyro-bias-walk", v); }},
-      {"--accel-bias-walk", [](Options& o, const std::string& v) { o.config.accel_bias_walk = number("--accel-bias-walk", v); }},
-      {"--gyro-bias-initial", [](Options& o, const std::string& v) { o.config.gyro_bias_initial = number("--gyro-bias-initial", v); }},
-      {"--accel-bias-initial", [](Options& o, const std::string& v) { o.config.accel_bias_initial = number("--accel-bias-initial", v); }},
-      {"--imu-jitter", [](Options& o, const std::string& v) { o.config.imu_time_jitter_s = number("--imu-jitter", v); }},
-      {"--imu-dropout", [](Options& o, const std::string& v) { o.config.imu_dropout_probability = number("--imu-dropout", v); }},
-      {"--range-noise", [](Options& o, const std::string& v) { o.config.range_noise_m = number("--range-noise", v); }},
-      {"--dropout", [](Options& o, const std::string& v) { o.config.dropout_probability = number("--dropout", v); }},
-      {"--columns", [](Options& o, const std::string& v) { o.config.lidar_columns = static_cast<int>(number("--columns", v)); }},
-      {"--extrinsic", [](Options& o, const std::string& v) { parseExtrinsic(v, o.config); }},
-      {"--time-offset", [](Options& o, const std::string& v) { o.config.lidar_time_offset_s = number("--time-offset", v); }},
-      {"--start-time", [](Options& o, const std::string& v) { o.config.start_time_s = number("--start-time", v); }},
-      {"--livox-driver", [](Options& o, const std::string& v) { o.bag.livox_driver = static_cast<int>(number("--livox-driver", v)); }},
-      {"--compression", [](Options& o, const std::string& v) { o.bag.compression = v; }},
+      {"--scene", text(&Config::scene)},
+      {"--trajectory", text(&Config::trajectory)},
+      {"--lidar", text(&Config::lidar)},
+      {"--duration", real(&Config::duration_s)},
+      {"--static-start", real(&Config::static_start_s)},
+      {"--imu-rate", real(&Config::imu_rate_hz)},
+      {"--gyro-range", real(&Config::gyro_range_rad_s)},
+      {"--accel-range", real(&Config::accel_range_m_s2)},
+      {"--gyro-noise", real(&Config::gyro_noise_rad_s)},
+      {"--accel-noise", real(&Config::accel_noise_m_s2)},
+      {"--gyro-bias-walk", real(&Config::gyro_bias_walk)},
+      {"--accel-bias-walk", real(&Config::accel_bias_walk)},
+      {"--gyro-bias-initial", real(&Config::gyro_bias_initial)},
+      {"--accel-bias-initial", real(&Config::accel_bias_initial)},
+      {"--imu-jitter", real(&Config::imu_time_jitter_s)},
+      {"--imu-dropout", real(&Config::imu_dropout_probability)},
+      {"--range-noise", real(&Config::range_noise_m)},
+      {"--dropout", real(&Config::dropout_probability)},
+      {"--time-offset", real(&Config::lidar_time_offset_s)},
+      {"--start-time", real(&Config::start_time_s)},
+      {"--seed", [](Options& o, const std::string& f, const std::string& v) {
+         const double seed = number(f, v);
+         if (seed < 0 || seed != std::floor(seed)) throw std::invalid_argument(f + ": integer");
+         o.config.seed = static_cast<std::uint64_t>(seed);
+       }},
+      {"--columns", [](Options& o, const std::string& f, const std::string& v) {
+         o.config.lidar_columns = static_cast<int>(number(f, v));
+       }},
+      {"--extrinsic",
+       [](Options& o, const std::string&, const std::string& v) { parseExtrinsic(v, o.config); }},
+      {"--livox-driver", [](Options& o, const std::string& f, const std::string& v) {
+         o.bag.livox_driver = static_cast<int>(number(f, v));
+       }},
+      {"--compression",
+       [](Options& o, const std::string&, const std::string& v) { o.bag.compression = v; }},
+      {"--output", [](Options& o, const std::string&, const std::string& v) { o.output = v; }},
   };
   return flags;
 }
@@ -117,7 +139,7 @@ Options parse(int argc, char** argv) {
       continue;
     }
     if (i + 1 >= argc) throw std::invalid_argument(flag + ": needs a value");
-    it->second(o, argv[++i]);
+    it->second(o, flag, argv[++i]);
   }
   if (o.output.empty()) throw std::invalid_argument(std::string("--output: required\n") + kUsage);
   return o;

@@ -13,7 +13,8 @@ namespace pointwise_lio::sim {
 namespace {
 
 Eigen::Vector3d randomDirection(Random& rng) {
-  Eigen::Vector3d d(rng.normal(), rng.normal(), rng.normal());
+  Eigen::Vector3d d;
+  for (int i = 0; i < 3; ++i) d[i] = rng.normal();
   return d.normalized();
 }
 
