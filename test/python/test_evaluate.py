@@ -172,6 +172,14 @@ class AssociationTest(unittest.TestCase):
         np.testing.assert_array_equal(ids_gt, [0, 1])
         np.testing.assert_array_equal(ids_est, [0, 100])
 
+    def test_unsorted_estimate_is_associated_by_time(self):
+        gt = figure_eight(rate_hz=50.0, duration_s=10.0)
+        order = np.random.default_rng(5).permutation(len(gt))
+        est = gt.subset(order)
+        ids_gt, ids_est = ev.associate(gt, est, 0.001)
+        np.testing.assert_array_equal(ids_gt[np.argsort(ids_gt)], np.arange(len(gt)))
+        np.testing.assert_array_equal(order[ids_est], ids_gt)
+
     def test_no_match_raises_a_clear_error(self):
         gt = figure_eight(duration_s=5.0)
         est = ev.Trajectory(gt.stamps + 100.0, gt.positions, gt.quats)
@@ -232,6 +240,21 @@ class FileAndCliTest(unittest.TestCase):
         self.assertEqual(figures["matched_poses"], len(self.gt))
         with open(out_png, "rb") as f:
             self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+
+    def test_cli_rpe_delta_and_null_rpe(self):
+        out_json = os.path.join(self.dir.name, "short.json")
+        short = os.path.join(self.dir.name, "short.tum")
+        ev.write_tum(short, self.gt.subset(np.arange(40)))  # 2 s, about 8 m of path
+        res = self.run_cli("--ground-truth", short, "--estimate", short, "--json", out_json)
+        self.assertEqual(res.returncode, 0, res.stderr)
+        with open(out_json) as f:
+            self.assertIsNone(json.load(f)["rpe_10m_rmse_m"])
+        res = self.run_cli("--ground-truth", short, "--estimate", short, "--json", out_json,
+                           "--rpe-delta", "1")
+        with open(out_json) as f:
+            figures = json.load(f)
+        self.assertGreater(figures["rpe_pairs"], 4)
+        self.assertLess(figures["rpe_10m_rmse_m"], 1e-9)
 
     def test_cli_fails_clearly(self):
         res = self.run_cli("--ground-truth", self.gt_path, "--estimate", "/nonexistent.tum")
