@@ -2,6 +2,7 @@
 // lets one subscriber take PointCloud2 and both Livox CustomMsg types on the same topic.
 #include <ros/serialization.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "livox_parser.hpp"
@@ -29,8 +30,14 @@ CloudResult CloudAdapter::convertLivox(const std::uint8_t* data, std::size_t siz
   const double stamp = std::isfinite(stamp_override_s) ? stamp_override_s : header_s;
   result.scan.stamp = stamp;
   // Point time = timebase + offset_time; a driver leaving timebase 0 gets the header stamp.
-  const double base = (livox.timebase_ns > 0 ? 1e-9 * livox.timebase_ns : header_s) +
-                      (stamp - header_s);
+  // With a stamp override (arrival time) and cloud/stamp: end, the last point gets the stamp.
+  double base = (livox.timebase_ns > 0 ? 1e-9 * livox.timebase_ns : header_s) +
+                (stamp - header_s);
+  if (std::isfinite(stamp_override_s) && config_.stamp == "end") {
+    std::uint32_t last = 0;
+    for (const auto& p : livox.points) last = std::max(last, p.offset_time);
+    base = stamp - 1e-9 * last;
+  }
   if (livox.timebase_ns > 0 && std::abs(1e-9 * livox.timebase_ns - header_s) > 1.0) {
     result.warnings.push_back("Livox timebase is " +
                               std::to_string(1e-9 * livox.timebase_ns - header_s) +

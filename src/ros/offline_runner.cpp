@@ -253,10 +253,16 @@ RunnerStats OfflineRunner::run() {
   rosbag::View view(bag, rosbag::TopicQuery({s.input.imu_topic, s.input.lidar_topic}));
   s.stats.duration_s = (view.getEndTime() - view.getBeginTime()).toSec();
   for (const rosbag::MessageInstance& m : view) {
-    if (m.getTopic() == s.input.imu_topic) {
-      s.onImu(m, imu, clock, pipeline);
-    } else {
-      s.onCloud(m, cloud, clock, pipeline);
+    const bool is_imu = m.getTopic() == s.input.imu_topic;
+    try {
+      if (is_imu) {
+        s.onImu(m, imu, clock, pipeline);
+      } else {
+        s.onCloud(m, cloud, clock, pipeline);
+      }
+    } catch (const std::exception& e) {  // a corrupt message: count it, keep going
+      ++(is_imu ? s.stats.imu_refused : s.stats.scans_refused);
+      s.note("cannot read a message on " + m.getTopic() + ": " + e.what());
     }
     s.collect(pipeline.process());
   }

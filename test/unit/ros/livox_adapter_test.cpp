@@ -109,6 +109,16 @@ TEST(LivoxAdapter, ReceiveTimeOverrideShiftsAllPoints) {
   ASSERT_TRUE(r.ok);
   EXPECT_DOUBLE_EQ(r.scan.stamp, 1700000005.0);
   EXPECT_NEAR(r.scan.points.front().t, 1700000005.0 + 1e-4, 1e-6);  // point 1 (point 0 is zero)
+
+  CloudInputConfig end;
+  end.stamp = "end";  // arrival time marks the end of the accumulation
+  CloudAdapter end_adapter(end);
+  const CloudResult e = end_adapter.convertLivox(bytes.data(), bytes.size(),
+                                                 "livox_ros_driver2/CustomMsg", 1700000005.0);
+  ASSERT_TRUE(e.ok);
+  // The last slot (point 49, a zero return) ends at the stamp; points 48 and 1 are before it.
+  EXPECT_NEAR(e.scan.points.back().t, 1700000005.0 - 1e-4, 1e-6);
+  EXPECT_NEAR(e.scan.points.front().t, 1700000005.0 - 48 * 1e-4, 1e-6);
 }
 
 }  // namespace
