@@ -228,16 +228,15 @@ void LioNode::feedCloud(const PendingCloud& pending) {
     return;
   }
   if (result.decision_changed) {
+    // The summary names the layout ("livox_ros_driver2/CustomMsg: per-point time from ...").
     ROS_INFO_STREAM("pointwise_lio: cloud on " << input_config_.lidar_topic << ": "
-                                               << result.decision.layout << "; "
                                                << result.decision.summary());
-    stats_.update([&](NodeStatsSnapshot& s) {
-      s.cloud_decision = result.decision.layout + "; " + result.decision.summary();
-    });
+    stats_.update([&](NodeStatsSnapshot& s) { s.cloud_decision = result.decision.summary(); });
   }
   const ClockCheck clock = clock_checker_->addCloudStamp(result.scan.stamp);
   if (clock.mismatch) ROS_ERROR_STREAM_THROTTLE(10.0, "pointwise_lio: " << clock.message);
-  stats_.update([&](NodeStatsSnapshot& s) { s.clock_message = clock.mismatch ? clock.message : ""; });
+  stats_.update(
+      [&](NodeStatsSnapshot& s) { s.clock_message = clock.mismatch ? clock.message : ""; });
   pipeline_->addScan(result.scan);
 }
 

@@ -157,7 +157,8 @@ nav_msgs::Odometry toOdometryMsg(const core::Odometry& odometry,
 
   // Velocity of the base origin: v_world + omega_world x lever, expressed in the base frame.
   const Eigen::Vector3d omega_world = R_world_imu * odometry.omega_imu;
-  const Eigen::Vector3d v_base_world = odometry.v_world + omega_world.cross(R_world_imu * p_imu_base);
+  const Eigen::Vector3d v_base_world =
+      odometry.v_world + omega_world.cross(R_world_imu * p_imu_base);
   const Eigen::Vector3d v_base = R_base_world * v_base_world;
   const Eigen::Vector3d omega_base = R_base_imu * odometry.omega_imu;
   msg.twist.twist.linear.x = v_base.x();

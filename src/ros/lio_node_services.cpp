@@ -17,7 +17,8 @@ SaveResult writeFile(const std::string& path, const char* what, std::size_t coun
   SaveResult result;
   result.path = path;
   if (path.empty()) {
-    result.message = std::string("no path given and node/output_dir is not set: nowhere to save the ") + what;
+    result.message =
+        std::string("no path given and node/output_dir is not set: nowhere to save the ") + what;
     return result;
   }
   try {

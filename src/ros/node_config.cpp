@@ -56,7 +56,8 @@ void NodeConfig::validate() const {
           path_min_spacing_m, "a finite value >= 0 m");
   require(std::isfinite(map_publish_period_s) && map_publish_period_s >= 0.0,
           "map_publish_period", map_publish_period_s, "a finite value >= 0 s (0: never)");
-  require(imu_subscriber_queue >= 1, "imu_subscriber_queue", imu_subscriber_queue, "an integer >= 1");
+  require(imu_subscriber_queue >= 1, "imu_subscriber_queue", imu_subscriber_queue,
+          "an integer >= 1");
   require(lidar_subscriber_queue >= 1, "lidar_subscriber_queue", lidar_subscriber_queue,
           "an integer >= 1");
   require(max_pending_imu >= 10, "max_pending_imu", max_pending_imu, "an integer >= 10");

@@ -148,8 +148,8 @@ class BadInput : public ::testing::Test {
   ros::Publisher connectedPublisher(const std::string& topic) {
     ros::Publisher pub = nh_.advertise<Msg>(topic, 10);
     EXPECT_TRUE(waitFor([&] { return pub.getNumSubscribers() > 0; }, 10.0))
-        << "the node does not subscribe to " << topic << " (" << ros::message_traits::datatype<Msg>()
-        << ")";
+        << "the node does not subscribe to " << topic << " ("
+        << ros::message_traits::datatype<Msg>() << ")";
     return pub;
   }
 

@@ -88,7 +88,8 @@ core::Odometry sampleOdometry() {
 
 TEST(OdometryMsg, IdentityExtrinsicReordersCovarianceAndRotatesTwist) {
   NodeConfig config;
-  const nav_msgs::Odometry msg = toOdometryMsg(sampleOdometry(), Eigen::Isometry3d::Identity(), config);
+  const nav_msgs::Odometry msg =
+      toOdometryMsg(sampleOdometry(), Eigen::Isometry3d::Identity(), config);
   EXPECT_EQ(msg.header.frame_id, "odom");
   EXPECT_EQ(msg.child_frame_id, "base_link");
   EXPECT_DOUBLE_EQ(msg.header.stamp.toSec(), 12.5);
@@ -111,7 +112,8 @@ TEST(OdometryMsg, IdentityExtrinsicReordersCovarianceAndRotatesTwist) {
 TEST(OdometryMsg, LeverArmMovesPoseVelocityAndCovariance) {
   NodeConfig config;
   Eigen::Isometry3d T_base_imu = Eigen::Isometry3d::Identity();
-  T_base_imu.translation() = Eigen::Vector3d(0.5, 0.0, 0.2);  // IMU 0.5 m ahead of and 0.2 m above the base
+  // The IMU 0.5 m ahead of and 0.2 m above the base.
+  T_base_imu.translation() = Eigen::Vector3d(0.5, 0.0, 0.2);
   core::Odometry odometry = sampleOdometry();
   const nav_msgs::Odometry msg = toOdometryMsg(odometry, T_base_imu, config);
   // Base = IMU + R (-0.5, 0, -0.2); R is a 90 deg yaw: (0, -0.5, -0.2) in the world.
