@@ -1,6 +1,7 @@
 // End-to-end Pipeline tests on the synthetic room: accuracy, arrival order, counters, reset.
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 
 #include "pointwise_lio/core/pipeline.hpp"
@@ -70,6 +71,10 @@ TEST(Pipeline, TracksSmoothMotionInSyntheticRoom) {
   std::size_t fused = 0;
   for (const ScanReport& s : r.scans) fused += s.points_fused;
   EXPECT_GT(fused, 50u * r.scans.size());
+  // The reported covariance stays symmetric positive definite.
+  const Eigen::Matrix<double, 6, 6> C = r.odometry.back().pose_covariance;
+  EXPECT_LT((C - C.transpose()).cwiseAbs().maxCoeff(), 1e-12 * C.cwiseAbs().maxCoeff());
+  EXPECT_EQ(C.llt().info(), Eigen::Success);
   // Odometry at IMU rate, strictly increasing in time.
   EXPECT_GE(r.odometry.size(), 1100u);
   for (std::size_t i = 1; i < r.odometry.size(); ++i) {
