@@ -39,8 +39,9 @@ sensor_msgs::PointCloud2 ousterCloud(int rings, int columns) {
     for (int c = 0; c < columns; ++c) {
       std::uint8_t* p = msg.data.data() + r * msg.row_step + c * 32;
       const double a = -2 * M_PI * c / columns, e = (r - rings / 2) * 0.005;
-      const float xyz[4] = {static_cast<float>(10 * std::cos(a)), static_cast<float>(10 * std::sin(a)),
-                            static_cast<float>(10 * e), 50.0f};
+      const float xyz[4] = {static_cast<float>(10 * std::cos(a)),
+                            static_cast<float>(10 * std::sin(a)), static_cast<float>(10 * e),
+                            50.0f};
       const std::uint32_t t = static_cast<std::uint32_t>(1e8 * c / columns);
       std::memcpy(p, xyz, 16);
       std::memcpy(p + 16, &t, 4);

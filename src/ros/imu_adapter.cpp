@@ -33,7 +33,8 @@ ImuResult ImuAdapter::convert(const sensor_msgs::Imu& msg, double stamp_override
     result.error = "all-zero sample (driver placeholder or dropout)";
     return result;
   }
-  const double stamp = std::isfinite(stamp_override_s) ? stamp_override_s : msg.header.stamp.toSec();
+  const double stamp =
+      std::isfinite(stamp_override_s) ? stamp_override_s : msg.header.stamp.toSec();
   if (!(stamp > 0.0)) {
     result.error = "header stamp is zero (driver did not stamp the message)";
     return result;

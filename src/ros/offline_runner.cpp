@@ -141,7 +141,8 @@ void OfflineRunner::Impl::noteClock(const ClockCheck& check) {
 void OfflineRunner::Impl::checkTopics(rosbag::Bag& bag) {
   rosbag::View all(bag);
   for (const rosbag::ConnectionInfo* c : all.getConnections()) bag_topics[c->topic] = c->datatype;
-  auto require = [&](const std::string& param, const std::string& topic, bool (*ok)(const std::string&),
+  using TypeCheck = bool (*)(const std::string&);
+  auto require = [&](const std::string& param, const std::string& topic, TypeCheck ok,
                      const char* expected) {
     const auto it = bag_topics.find(topic);
     if (it != bag_topics.end() && ok(it->second)) return;

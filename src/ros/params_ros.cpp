@@ -42,7 +42,8 @@ void mergeXmlRpc(ParamTree& tree, const XmlRpc::XmlRpcValue& value, const std::s
   XmlRpc::XmlRpcValue copy = value;  // XmlRpc's accessors are non-const
   if (copy.getType() == XmlRpc::XmlRpcValue::TypeStruct) {
     for (auto& item : copy) {
-      mergeXmlRpc(tree, item.second, origin, prefix.empty() ? item.first : prefix + "/" + item.first);
+      const std::string key = prefix.empty() ? item.first : prefix + "/" + item.first;
+      mergeXmlRpc(tree, item.second, origin, key);
     }
     return;
   }

@@ -38,7 +38,8 @@ sensor_msgs::PointCloud2 ousterCloud(const std::vector<test::SweepPoint>& sweep,
                  48);
   std::vector<PointValues> values;
   for (const auto& s : sweep) {
-    values.push_back({s.p.x(), s.p.y(), s.p.z(), 100.0, std::round(s.t_rel * 1e9), 7, double(s.ring)});
+    values.push_back(
+        {s.p.x(), s.p.y(), s.p.z(), 100.0, std::round(s.t_rel * 1e9), 7, double(s.ring)});
   }
   return b.build(values, stamp);
 }
@@ -74,7 +75,9 @@ TEST(CloudAdapter, VelodyneFloat32SecondsRelative) {
                  32);
   const auto sweep = makeSweep(16, 360, kPeriod);
   std::vector<PointValues> values;
-  for (const auto& s : sweep) values.push_back({s.p.x(), s.p.y(), s.p.z(), 5, double(s.ring), s.t_rel});
+  for (const auto& s : sweep) {
+    values.push_back({s.p.x(), s.p.y(), s.p.z(), 5, double(s.ring), s.t_rel});
+  }
   CloudAdapter adapter(CloudInputConfig{});
   const CloudResult r = adapter.convert(b.build(values, kStamp));
   ASSERT_TRUE(r.ok) << r.error;
