@@ -6,8 +6,8 @@
        [output_dir:=DIR] [use_sim_time:=true] [rviz:=true]
      Parameters: config/demo.yaml (docs/sensors/demo.md). -->
 <launch>
-  <arg name="imu_topic" default="/imu"/>
-  <arg name="lidar_topic" default="/points"/>
+  <arg name="imu_topic" default="" doc="empty: /imu from config/demo.yaml or extra_params"/>
+  <arg name="lidar_topic" default="" doc="empty: /points from config/demo.yaml or extra_params"/>
   <arg name="mode" default="node" doc="node | nodelet"/>
   <arg name="manager" default="pointwise_lio_manager"/>
   <arg name="start_manager" default="true"/>

@@ -4,8 +4,8 @@
        [output_dir:=DIR] [use_sim_time:=true] [rviz:=true]
      Parameters: config/livox_avia.yaml (docs/sensors/livox_avia.md). -->
 <launch>
-  <arg name="imu_topic" default="/livox/imu"/>
-  <arg name="lidar_topic" default="/livox/lidar"/>
+  <arg name="imu_topic" default="" doc="empty: /livox/imu from config/livox_avia.yaml or extra_params"/>
+  <arg name="lidar_topic" default="" doc="empty: /livox/lidar from config/livox_avia.yaml or extra_params"/>
   <arg name="mode" default="node" doc="node | nodelet"/>
   <arg name="manager" default="pointwise_lio_manager"/>
   <arg name="start_manager" default="true"/>

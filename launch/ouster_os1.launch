@@ -4,8 +4,8 @@
        [output_dir:=DIR] [use_sim_time:=true] [rviz:=true]
      Parameters: config/ouster_os1.yaml (docs/sensors/ouster_os1.md). -->
 <launch>
-  <arg name="imu_topic" default="/ouster/imu"/>
-  <arg name="lidar_topic" default="/ouster/points"/>
+  <arg name="imu_topic" default="" doc="empty: /ouster/imu from config/ouster_os1.yaml or extra_params"/>
+  <arg name="lidar_topic" default="" doc="empty: /ouster/points from config/ouster_os1.yaml or extra_params"/>
   <arg name="mode" default="node" doc="node | nodelet"/>
   <arg name="manager" default="pointwise_lio_manager"/>
   <arg name="start_manager" default="true"/>

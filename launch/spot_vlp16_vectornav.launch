@@ -4,8 +4,8 @@
        [output_dir:=DIR] [use_sim_time:=true] [rviz:=true]
      Parameters: config/spot_vlp16_vectornav.yaml (docs/sensors/spot_vlp16_vectornav.md). -->
 <launch>
-  <arg name="imu_topic" default="/vectornav/IMU"/>
-  <arg name="lidar_topic" default="/velodyne_points"/>
+  <arg name="imu_topic" default="" doc="empty: /vectornav/IMU from config/spot_vlp16_vectornav.yaml or extra_params"/>
+  <arg name="lidar_topic" default="" doc="empty: /velodyne_points from config/spot_vlp16_vectornav.yaml or extra_params"/>
   <arg name="mode" default="node" doc="node | nodelet"/>
   <arg name="manager" default="pointwise_lio_manager"/>
   <arg name="start_manager" default="true"/>

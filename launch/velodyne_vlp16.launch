@@ -4,8 +4,8 @@
        [output_dir:=DIR] [use_sim_time:=true] [rviz:=true]
      Parameters: config/velodyne_vlp16.yaml (docs/sensors/velodyne_vlp16.md). -->
 <launch>
-  <arg name="imu_topic" default="/imu/data"/>
-  <arg name="lidar_topic" default="/velodyne_points"/>
+  <arg name="imu_topic" default="" doc="empty: /imu/data from config/velodyne_vlp16.yaml or extra_params"/>
+  <arg name="lidar_topic" default="" doc="empty: /velodyne_points from config/velodyne_vlp16.yaml or extra_params"/>
   <arg name="mode" default="node" doc="node | nodelet"/>
   <arg name="manager" default="pointwise_lio_manager"/>
   <arg name="start_manager" default="true"/>
