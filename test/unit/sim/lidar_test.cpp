@@ -29,22 +29,19 @@ SimConfig shortRecording(const std::string& lidar) {
 
 class EveryLidar : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(EveryLidar, PointsLieOnSurfacesAtTheirOwnTimes) {
-  SimConfig c = shortRecording(GetParam());
-  c.lidar_time_offset_s = 0.013;
+/// Largest |signed distance| of the recorded points put into the world with the exact pose at
+/// each point's own time (every 7th point of scans first, first + step, ...).
+double worstSurfaceDistance(const SimConfig& c, size_t first_scan, size_t scan_step,
+                            size_t* checked) {
   const Recording rec = simulate(c);
   const Scene scene = makeScene(c.scene);
   TrajectoryOptions options;
   options.duration_s = c.duration_s;
   options.static_start_s = c.static_start_s;
   const Trajectory traj = makeTrajectory(c.trajectory, scene.track(), options);
-  ASSERT_EQ(rec.scans.size(), 20u);
-  ASSERT_EQ(rec.channels.size(), rec.scans.size());
   double worst = 0.0;
-  size_t checked = 0;
-  for (size_t k = 0; k < rec.scans.size(); k += 5) {  // moving scans only matter
+  for (size_t k = first_scan; k < rec.scans.size(); k += scan_step) {
     const core::Scan& scan = rec.scans[k];
-    ASSERT_EQ(rec.channels[k].ring.size(), scan.points.size());
     for (size_t i = 0; i < scan.points.size(); i += 7) {
       const core::TimedPoint& pt = scan.points[i];
       const double t_imu = pt.t - c.lidar_time_offset_s - c.start_time_s;  // trajectory time
@@ -52,22 +49,43 @@ TEST_P(EveryLidar, PointsLieOnSurfacesAtTheirOwnTimes) {
       Eigen::Vector3d p_world_imu;
       traj.pose(t_imu, q_world_imu, p_world_imu);
       const Eigen::Vector3d p_imu = rec.q_imu_lidar * pt.p_lidar.cast<double>() + rec.p_imu_lidar;
-      const Eigen::Vector3d p_world = q_world_imu * p_imu + p_world_imu;
-      worst = std::max(worst, std::abs(scene.signedDistance(p_world)));
-      ++checked;
+      worst = std::max(worst, std::abs(scene.signedDistance(q_world_imu * p_imu + p_world_imu)));
+      ++*checked;
     }
   }
+  return worst;
+}
+
+TEST_P(EveryLidar, PointsLieOnSurfacesAtTheirOwnTimes) {
+  SimConfig c = shortRecording(GetParam());
+  c.lidar_time_offset_s = 0.013;
+  size_t checked = 0;
+  const double worst = worstSurfaceDistance(c, 0, 5, &checked);
   EXPECT_GT(checked, 1000u);
   // float32 coordinates (~1e-5 m at 100 m) and the 50 us pose table (<1e-6 m).
   EXPECT_LT(worst, 2e-4) << GetParam();
+}
+
+TEST(Lidar, PointsLieOnSurfacesDuringA60RadPerSecondSpin) {
+  SimConfig c = shortRecording("velodyne_vlp16");
+  c.trajectory = "aggressive";
+  c.duration_s = 4.3;  // the first spin (yaw, 62.8 rad/s peak) runs from t = 3.5 s to 4.5 s
+  size_t checked = 0;
+  const double worst = worstSurfaceDistance(c, 35, 1, &checked);
+  EXPECT_GT(checked, 10000u);
+  EXPECT_LT(worst, 2e-4);
 }
 
 TEST_P(EveryLidar, TimesMonotonicWithinTheScanPeriod) {
   SimConfig c = shortRecording(GetParam());
   c.noise_free = false;
   const Recording rec = simulate(c);
+  ASSERT_EQ(rec.scans.size(), 20u);
+  ASSERT_EQ(rec.channels.size(), rec.scans.size());
   for (size_t k = 0; k < rec.scans.size(); ++k) {
     const core::Scan& scan = rec.scans[k];
+    ASSERT_EQ(rec.channels[k].ring.size(), scan.points.size());
+    ASSERT_EQ(rec.channels[k].column.size(), scan.points.size());
     EXPECT_NEAR(scan.stamp, c.start_time_s + 0.1 * k, 1e-9);
     ASSERT_FALSE(scan.points.empty());
     double prev = scan.stamp;
