@@ -1,0 +1,91 @@
+# Benchmark suite for scripts/benchmark (docs/BENCHMARK.md is its output).
+#
+# Each run: a simulated recording (`simulate:` = scripts/simulate options, without --output),
+# generated once into .build/bench_cache/<recording>-<hash of the options>, then replayed by
+# scripts/run_bag with `config:` (a file in config/) followed by the recording's own
+# pointwise_lio.yaml, plus `set:` overrides. Runs that name the same options share a recording.
+#
+# `peers:` are figures QUOTED from issue 4 (the peers' ROS nodes at 1x playback on this 2-core
+# machine, measured by whoever filed the issue, not by this script). `target:` is what we promise
+# against them (issue 4): ATE <= error_ratio x the best peer, CPU-s per data-s <= cpu_ratio x the
+# cheapest peer, replay >= min_real_time_factor, and on the saturating run a tracked trajectory.
+# `quick_duration` (s) replaces the duration under --quick.
+
+targets:
+  error_ratio: 0.7            # our ATE RMSE / best peer ATE RMSE
+  cpu_ratio: 0.5              # our CPU-s per data-s / cheapest peer's
+  min_real_time_factor: 10.0  # data seconds per CPU second of the replay
+
+runs:
+  - name: ouster_handheld
+    title: 60 s handheld Ouster OS1-64 (512 x 10 Hz, IMU 200 Hz), campus
+    simulate: {scene: campus, trajectory: handheld, lidar: ouster_os1_64, columns: 512,
+               duration: 60, seed: 1}
+    config: ouster_os1
+    quick_duration: 15
+    peers: {best_ate_m: 0.011, best_ate_by: Point-LIO, cheapest_cpu_s_per_s: 0.37,
+            cheapest_scan_ms: 37, rss_mb: "150-220"}
+
+  - name: spot_vlp16_legged
+    title: 60 s Spot-like legged VLP-16 + VectorNav, warehouse
+    simulate: {scene: warehouse, trajectory: legged, lidar: velodyne_vlp16, duration: 60, seed: 1}
+    config: spot_vlp16_vectornav
+    quick_duration: 15
+    peers: {best_ate_m: 0.010, cheapest_cpu_s_per_s: 0.29}
+
+  - name: avia_drone
+    title: 40 s Livox Avia drone flight (accel in g), campus
+    simulate: {scene: campus, trajectory: drone, lidar: livox_avia, accel_in_g: true,
+               duration: 40, seed: 1}
+    config: livox_avia
+    quick_duration: 15
+    peers: {best_ate_m: 0.07, cheapest_cpu_s_per_s: 0.33}
+
+  - name: avia_aggressive
+    title: 30 s Avia, spins to 60 rad/s, gyro clipped at 35 rad/s, accel in g
+    simulate: {scene: campus, trajectory: aggressive, lidar: livox_avia, accel_in_g: true,
+               gyro_range: 35, duration: 30, seed: 1}
+    config: livox_avia
+    quick_duration: 15
+    peers: {lost_track: true, ate_range_m: "2.7-81"}
+    target: {tracked_ate_m: 0.25}   # the bound test/regression/aggressive_test.cpp asserts
+
+  - name: avia_aggressive_nocheck
+    title: the same recording with imu/saturation_check=false (comparison)
+    simulate: {scene: campus, trajectory: aggressive, lidar: livox_avia, accel_in_g: true,
+               gyro_range: 35, duration: 30, seed: 1}
+    config: livox_avia
+    set: [imu/saturation_check=false]
+    quick_duration: 15
+    comparison_only: true           # expected to lose track; no target
+
+  - name: mid360_handheld
+    title: 60 s handheld Livox Mid-360 (CustomMsg, accel in g), warehouse
+    simulate: {scene: warehouse, trajectory: handheld, lidar: livox_mid360, accel_in_g: true,
+               livox_custom_msg: true, duration: 60, seed: 1}
+    config: livox_mid360
+    quick_duration: 15
+
+  - name: corridor
+    title: 60 s handheld VLP-16 in a 120 m corridor (degenerate along its axis)
+    simulate: {scene: corridor, trajectory: handheld, lidar: velodyne_vlp16, duration: 60,
+               seed: 1}
+    config: velodyne_vlp16
+    quick_duration: 15
+
+  - name: campus_loop
+    title: 150 s loop, one 304 m lap of the campus, Ouster OS1-64 512 (end pose = start pose)
+    simulate: {scene: campus, trajectory: loop, lidar: ouster_os1_64, columns: 512,
+               duration: 150, seed: 1}
+    config: ouster_os1
+    quick_duration: 20
+
+# --long: memory over a long recording (is RSS flat?). VLP-16 is the lightest bag per second;
+# the simulator keeps the whole recording in memory before writing (docs/SIMULATOR.md), which
+# bounds the duration that can be generated on this machine. --long-duration overrides it.
+long:
+  name: long_vlp16_legged
+  title: long run, VLP-16 legged laps of the warehouse
+  simulate: {scene: warehouse, trajectory: legged, lidar: velodyne_vlp16, duration: 1800,
+             seed: 1}
+  config: spot_vlp16_vectornav

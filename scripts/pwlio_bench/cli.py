@@ -1,0 +1,103 @@
+"""scripts/benchmark: simulate (cached) -> run_bag -> evaluate for each run of the suite."""
+import argparse
+import json
+import os
+import shlex
+import sys
+import time
+
+from . import document, plots, report, runner
+from .figures import run_figures
+from .limits import limits_text, long_text
+from .profile import flat_profile
+from .suite import SuiteError, load_suite, select_runs
+
+
+def parse_args(argv, root):
+    p = argparse.ArgumentParser(prog="scripts/benchmark", description=__doc__)
+    p.add_argument("--suite", default=os.path.join(root, "benchmark", "suite.yaml"))
+    p.add_argument("--only", metavar="NAME[,NAME]", help="run only these runs")
+    p.add_argument("--quick", action="store_true", help="short durations (quick_duration)")
+    p.add_argument("--long", action="store_true", help="also the long recording (memory)")
+    p.add_argument("--long-duration", type=float, metavar="S",
+                   help="duration of the long recording (default: the suite's, 1800 s)")
+    p.add_argument("--profile", metavar="RUN", help="flat-profile run_bag on this run's "
+                   "recording (perf, else callgrind) for 'what limits the speed'")
+    p.add_argument("--output", metavar="DIR", default=os.path.join(root, ".build", "bench_out"),
+                   help="run outputs (trajectory, stats, logs)")
+    p.add_argument("--cache", metavar="DIR", default=os.path.join(root, ".build", "bench_cache"),
+                   help="recording cache")
+    p.add_argument("--docs", metavar="DIR", default=os.path.join(root, "docs"),
+                   help="where BENCHMARK.md and benchmark/*.png go")
+    p.add_argument("--no-docs", action="store_true", help="print the table only")
+    return p.parse_args(argv)
+
+
+def log(text):
+    print(text, flush=True)
+
+
+def run_one(root, args, run, recordings):
+    folder, meta, generation = runner.ensure_recording(root, args.cache, run["simulate"], log)
+    info = {"folder": folder, "generation": generation or runner.generation_cost(folder),
+            "bag_mb": os.path.getsize(os.path.join(folder, "data.bag")) / 1e6}
+    recordings.append((run["name"], info))
+    output = os.path.join(args.output, run["name"])
+    samples = runner.run_bag(root, folder, run["config"], run.get("set", []), output, log)
+    fig, series = run_figures(run, folder, meta, output, samples)
+    with open(os.path.join(output, "figures.json"), "w", encoding="utf-8") as f:
+        json.dump(fig, f, indent=2, default=str)
+    return fig, series
+
+
+def main(argv, root):
+    args = parse_args(argv, root)
+    os.environ.setdefault("PWLIO_WS", os.path.join(root, ".build", "ws"))
+    try:
+        suite = load_suite(args.suite)
+        runs = select_runs(suite, args.only, args.quick, args.long, args.long_duration)
+    except SuiteError as e:
+        print("error: {}".format(e), file=sys.stderr)
+        return 2
+    command = "scripts/benchmark " + " ".join(shlex.quote(a) for a in argv)
+    results, recordings, start = [], [], time.monotonic()
+    for run in runs:
+        log("[{}] {}".format(run["name"], run.get("title", "")))
+        try:
+            results.append(run_one(root, args, run, recordings))
+        except (runner.RunError, OSError, KeyError) as e:
+            print("error: run {} failed: {}".format(run["name"], e), file=sys.stderr)
+            return 1
+        f = results[-1][0]
+        log("  ATE {} m, {:.3f} CPU-s/s, {:.1f}x real time (CPU)".format(
+            report._n(f["ate_rmse_m"], "{:.4f}"), f["cpu_s_per_s"], f["rtf_cpu"]))
+    main_results = [r for r in results if not r[0]["name"].startswith("long")]
+    long_results = [r for r in results if r[0]["name"].startswith("long")]
+    print("\n" + report.text_table(results))
+    profile = None
+    if args.profile:
+        run = next((r for r in runs if r["name"] == args.profile), None)
+        if run is None:
+            print("error: --profile {}: not among the runs".format(args.profile), file=sys.stderr)
+            return 2
+        folder = dict(recordings)[run["name"]]["folder"]
+        log("[profile] run_bag on {}".format(os.path.basename(folder)))
+        rows, tool = flat_profile(root, os.environ["PWLIO_WS"], folder, run["config"])
+        profile = (rows, tool, run["name"])
+        for pct, sym in rows:
+            log("  {:5.1f} %  {}".format(pct, sym[:100]))
+    if args.no_docs:
+        return 0
+    png_dir = os.path.join(args.docs, "benchmark")
+    plot_sets = [("", plots.all_plots(main_results, png_dir))]
+    if long_results:
+        plot_sets.append((" (long run)", plots.all_plots(long_results, png_dir, "long_")))
+    ctx = {"command": command, "results": main_results, "all_results": results,
+           "runs": runs, "targets": suite["targets"], "recordings": recordings,
+           "profile": profile, "plots": plot_sets,
+           "limits_text": limits_text(main_results, profile),
+           "long_text": long_text(long_results, recordings)}
+    path = os.path.join(args.docs, "BENCHMARK.md")
+    document.write(path, ctx)
+    log("\nwrote {} and {} ({:.0f} s)".format(path, png_dir, time.monotonic() - start))
+    return 0

@@ -1,0 +1,74 @@
+"""Generated text for 'what limits the speed now' and for the long run."""
+
+# (group, substrings of a symbol), first match wins; order matters.
+GROUPS = [
+    ("map k-NN search / insert (ikd_tree)", ("IkdTree", "ikd", "Ikd", "knn", "Knn", "nearest",
+                                             "Nearest", "KdTree", "kdtree")),
+    ("plane fit and point update", ("plane", "Plane", "selfadjoint", "SelfAdjoint", "update",
+                                    "Update", "residual")),
+    ("propagation / IMU update", ("propagat", "Propagat", "ransition", "imu", "Imu",
+                                  "predict")),
+    ("SO(3) operations", ("so3::",)),
+    ("downsampling / voxel grid", ("voxel", "Voxel", "downsampl", "Downsampl")),
+    ("message conversion / bag reading", ("Cloud", "cloud", "convert", "Livox", "PointCloud2",
+                                          "rosbag", "deserial", "serializ", "Bag", "bz2",
+                                          "lz4", "read", "fread")),
+    ("memory allocation / copies", ("malloc", "free", "memcpy", "memmove", "operator new",
+                                    "operator delete", "_int_")),
+    ("math library", ("sqrt", "sin", "cos", "atan", "exp", "Eigen")),
+]
+
+
+def group_of(symbol):
+    for name, keys in GROUPS:
+        if any(k in symbol for k in keys):
+            return name
+    return "other"
+
+
+def limits_text(results, profile):
+    """Where the time goes: the pipeline's share of the process CPU and the profile groups."""
+    lines = []
+    for f, _ in results:
+        pipeline_s = f["scan_ms_p50"] * f["scans"] / 1000.0  # median-based estimate
+        if f["cpu_s"] > 0:
+            lines.append("- `{}`: pipeline ~{:.0f} % of the process CPU (scan p50 x scans = "
+                         "{:.1f} s of {:.1f} s); the rest is bag reading, message conversion and "
+                         "output.".format(f["name"], 100.0 * pipeline_s / f["cpu_s"], pipeline_s,
+                                          f["cpu_s"]))
+    if profile and profile[0]:
+        totals = {}
+        for pct, sym in profile[0]:
+            totals[group_of(sym)] = totals.get(group_of(sym), 0.0) + pct
+        ranked = sorted(totals.items(), key=lambda kv: -kv[1])
+        lines.append("")
+        lines.append("Profile of the `{}` run grouped by kind (share of the functions listed "
+                     "below, which have >= 0.5 % self time each): {}.".format(
+                         profile[2], "; ".join("{} {:.0f} %".format(g, p) for g, p in ranked)))
+        top = ", ".join("`{}` ({:.0f} %)".format(s.split("(")[0].split("<")[0].strip()[-60:], p)
+                        for p, s in profile[0][:3])
+        lines.append("The hottest functions: {}.".format(top))
+    return "\n".join(lines)
+
+
+def long_text(long_results, recordings):
+    """The long run's memory figures, or how to run it."""
+    if not long_results:
+        return ("Not run in this invocation: `scripts/benchmark --long [--long-duration S]` "
+                "generates the long recording (cached) and reports VmRSS over the run.")
+    f, _ = long_results[0]
+    info = dict(recordings).get(f["name"], {})
+    gen = info.get("generation") or {}
+    rss = f["rss"] or {}
+    return ("`{}`: {:.0f} s of data ({}), bag {:.0f} MB, generated in {} CPU s / {} wall s. "
+            "VmRSS {:.0f} MB at {:.0f} s of data, {:.0f} MB at the end ({:+.0f} MB), sampled "
+            "peak {:.0f} MB, runner peak {:.0f} MB; ATE RMSE {} m over {:.0f} m; {:.3f} CPU-s/s."
+            .format(f["name"], f["data_s"], f["title"], info.get("bag_mb", 0.0),
+                    _f(gen.get("cpu_s")), _f(gen.get("wall_s")), rss.get("early_mb", 0.0),
+                    rss.get("mark_s", 0.0), rss.get("end_mb", 0.0), rss.get("growth_mb", 0.0),
+                    rss.get("sampled_peak_mb", 0.0), f["peak_rss_mb"],
+                    _f(f["ate_rmse_m"], "{:.3f}"), f["path_m"] or 0.0, f["cpu_s_per_s"]))
+
+
+def _f(value, fmt="{:.0f}"):
+    return "n/a" if value is None else fmt.format(value)

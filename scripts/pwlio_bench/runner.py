@@ -1,0 +1,97 @@
+"""Running the tools: scripts/simulate (cached), scripts/run_bag under a /proc sampler."""
+import os
+import resource
+import subprocess
+import time
+
+import yaml
+
+from .suite import recording_key, simulate_args
+
+SAMPLE_PERIOD_S = 0.5
+CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
+
+
+class RunError(Exception):
+    pass
+
+
+def _children_cpu_s():
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def ensure_recording(root, cache_dir, options, log):
+    """Generates the recording once; returns (folder, meta dict, generation CPU s or None)."""
+    folder = os.path.join(cache_dir, recording_key(options))
+    done = os.path.join(folder, ".complete")
+    if os.path.exists(done):
+        return folder, _read_yaml(os.path.join(folder, "meta.yaml")), None
+    os.makedirs(folder, exist_ok=True)
+    cmd = [os.path.join(root, "scripts", "simulate")] + simulate_args(options) + [
+        "--output", folder]
+    log("  simulate: " + " ".join(cmd[1:]))
+    cpu_before, wall_before = _children_cpu_s(), time.monotonic()
+    result = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    if result.returncode != 0:
+        raise RunError("scripts/simulate failed ({}):\n{}".format(result.returncode,
+                                                                  result.stdout[-2000:]))
+    generation = {"cpu_s": _children_cpu_s() - cpu_before,
+                  "wall_s": time.monotonic() - wall_before}
+    with open(done, "w", encoding="utf-8") as f:
+        yaml.safe_dump(generation, f)
+    return folder, _read_yaml(os.path.join(folder, "meta.yaml")), generation
+
+
+def generation_cost(folder):
+    """The generation CPU/wall seconds recorded when the cached recording was made."""
+    return _read_yaml(os.path.join(folder, ".complete")) or {}
+
+
+def _read_yaml(path):
+    with open(path, "r", encoding="utf-8") as f:
+        return yaml.safe_load(f)
+
+
+def _proc_sample(pid):
+    """(VmRSS MB, process CPU s, bytes read) of a live process, or None when it is gone."""
+    try:
+        with open("/proc/{}/status".format(pid), "r") as f:
+            rss_kb = next(int(l.split()[1]) for l in f if l.startswith("VmRSS:"))
+        with open("/proc/{}/stat".format(pid), "r") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+        cpu_s = (int(fields[11]) + int(fields[12])) / CLOCK_TICKS  # utime + stime
+        with open("/proc/{}/io".format(pid), "r") as f:
+            rchar = next(int(l.split()[1]) for l in f if l.startswith("rchar:"))
+    except (OSError, StopIteration, IndexError, ValueError):
+        return None
+    return rss_kb / 1024.0, cpu_s, rchar
+
+
+def run_bag(root, recording, config, overrides, output, log):
+    """Runs scripts/run_bag, sampling its RSS, CPU and read bytes every SAMPLE_PERIOD_S.
+
+    Returns the samples as a list of (wall s, RSS MB, CPU s, bytes read). scripts/run_bag
+    exec()s the runner, so the sampled pid is run_bag itself after the environment set-up.
+    """
+    cmd = [os.path.join(root, "scripts", "run_bag"), "--bag", os.path.join(recording, "data.bag"),
+           "--config", os.path.join(root, "config", config + ".yaml"),
+           "--config", os.path.join(recording, "pointwise_lio.yaml"), "--output", output,
+           "--quiet"]
+    for item in overrides:
+        cmd += ["--set", item]
+    log("  run_bag: " + " ".join(os.path.relpath(c, root) if c.startswith(root) else c
+                                 for c in cmd[1:]))
+    os.makedirs(output, exist_ok=True)
+    with open(os.path.join(output, "run_bag.log"), "w", encoding="utf-8") as out:
+        proc = subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT)
+        start, samples = time.monotonic(), []
+        while proc.poll() is None:
+            sample = _proc_sample(proc.pid)
+            if sample:
+                samples.append((time.monotonic() - start,) + sample)
+            time.sleep(SAMPLE_PERIOD_S)
+    if proc.returncode != 0:
+        with open(os.path.join(output, "run_bag.log"), "r", encoding="utf-8") as f:
+            raise RunError("run_bag failed ({}):\n{}".format(proc.returncode, f.read()[-2000:]))
+    return samples

@@ -1,0 +1,70 @@
+"""Loading benchmark/suite.yaml: runs, their simulate options and the recording cache key."""
+import hashlib
+import json
+
+import yaml
+
+
+class SuiteError(Exception):
+    pass
+
+
+def load_suite(path):
+    """Returns the parsed suite dict; raises SuiteError naming the file and the problem."""
+    try:
+        with open(path, "r", encoding="utf-8") as f:
+            suite = yaml.safe_load(f)
+    except (OSError, yaml.YAMLError) as e:
+        raise SuiteError("cannot read suite '{}': {}".format(path, e)) from e
+    if not isinstance(suite, dict) or not isinstance(suite.get("runs"), list):
+        raise SuiteError("suite '{}' needs a 'runs:' list".format(path))
+    for run in suite["runs"] + ([suite["long"]] if suite.get("long") else []):
+        for key in ("name", "simulate", "config"):
+            if key not in run:
+                raise SuiteError("suite '{}': a run lacks '{}': {}".format(path, key, run))
+    return suite
+
+
+def select_runs(suite, only=None, quick=False, long_run=False, long_duration=None):
+    """The runs to execute, with --quick durations applied and the long run appended."""
+    runs = [dict(r) for r in suite["runs"]]
+    if only:
+        names = set(only.split(","))
+        unknown = names - {r["name"] for r in runs} - {suite.get("long", {}).get("name")}
+        if unknown:
+            raise SuiteError("unknown run(s) {}; the suite has: {}".format(
+                ", ".join(sorted(unknown)), ", ".join(r["name"] for r in runs)))
+        runs = [r for r in runs if r["name"] in names]
+        if suite.get("long") and suite["long"]["name"] in names:
+            long_run = True
+    if quick:
+        for r in runs:
+            r["simulate"] = dict(r["simulate"], duration=r.get("quick_duration", 10))
+    if long_run and suite.get("long"):
+        r = dict(suite["long"], long=True)
+        if long_duration:
+            r["simulate"] = dict(r["simulate"], duration=long_duration)
+        runs.append(r)
+    return runs
+
+
+def simulate_args(options):
+    """scripts/simulate arguments for a `simulate:` dict (true flags become bare switches)."""
+    args = []
+    for key in sorted(options):
+        value = options[key]
+        flag = "--" + key.replace("_", "-")
+        if value is True:
+            args.append(flag)
+        elif value is not False and value is not None:
+            args += [flag, str(value)]
+    return args
+
+
+def recording_key(options):
+    """Cache folder name: <scene>_<trajectory>_<lidar>_<duration>s-<hash of all options>."""
+    digest = hashlib.sha1(json.dumps(options, sort_keys=True).encode()).hexdigest()[:10]
+    return "{}_{}_{}_{:g}s-{}".format(options.get("scene", "campus"),
+                                      options.get("trajectory", "handheld"),
+                                      options.get("lidar", "ouster_os1_64"),
+                                      float(options.get("duration", 20)), digest)
