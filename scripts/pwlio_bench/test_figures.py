@@ -1,0 +1,97 @@
+"""Unit tests of the benchmark's derived figures on synthetic inputs (numpy only, no ROS).
+
+  /usr/bin/python3 -m unittest discover -s scripts/pwlio_bench -p 'test_*.py'
+"""
+import os
+import sys
+import unittest
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from pwlio_bench import figures, suite, targets  # noqa: E402
+
+TARGETS = {"error_ratio": 0.7, "cpu_ratio": 0.5, "min_real_time_factor": 10.0}
+
+
+def samples_linear(n, bag_bytes, cpu_per_sample, rss_start=50.0, rss_slope=0.0):
+    """(wall, rss, cpu, rchar) samples of a run reading the bag at a constant rate."""
+    return [(0.5 * i, rss_start + rss_slope * i, cpu_per_sample * i, bag_bytes * i / (n - 1))
+            for i in range(n)]
+
+
+class FiguresTest(unittest.TestCase):
+    def test_progress_maps_read_bytes_to_data_time(self):
+        s = samples_linear(11, 1000, 0.1)
+        np.testing.assert_allclose(figures.data_progress(s, 1000, 60.0), np.linspace(0, 60, 11))
+
+    def test_cpu_per_scan_is_cpu_over_replayed_scans(self):
+        # 10 samples over 60 s of data: 6 s (= 60 scans of 0.1 s) per step, 0.3 CPU s per step
+        s = samples_linear(11, 1000, 0.3)
+        t, ms = figures.cpu_per_scan_series(s, figures.data_progress(s, 1000, 60.0), 0.1)
+        np.testing.assert_allclose(ms, 5.0)  # 300 ms / 60 scans
+        self.assertAlmostEqual(t[0], 3.0)
+
+    def test_rss_growth_early_mark_is_first_minute_or_half(self):
+        s = samples_linear(101, 1000, 0.1, rss_start=100.0, rss_slope=1.0)  # 100 .. 200 MB
+        long_run = figures.rss_growth(s, figures.data_progress(s, 1000, 600.0), 600.0)
+        self.assertEqual(long_run["mark_s"], 60.0)
+        self.assertAlmostEqual(long_run["early_mb"], 110.0)
+        self.assertAlmostEqual(long_run["growth_mb"], 90.0)
+        short = figures.rss_growth(s, figures.data_progress(s, 1000, 30.0), 30.0)
+        self.assertAlmostEqual(short["early_mb"], 150.0)
+
+    def test_latency_is_sweep_wait_imu_period_and_scan_cpu(self):
+        lat = figures.latency({"scan_cpu_ms_p50": 10.0, "scan_cpu_ms_max": 30.0}, {}, 0.1, 200.0)
+        self.assertAlmostEqual(lat["p50_ms"], 50.0 + 2.5 + 10.0)
+        self.assertAlmostEqual(lat["max_ms"], 100.0 + 5.0 + 30.0)
+
+    def test_meta_get_reads_sections(self):
+        meta = {"cloud": {"scan_period": 0.05}, "imu": {"rate": 400.0}}
+        self.assertEqual(figures.meta_get(meta, "cloud", "scan_period", 0.1), 0.05)
+        self.assertEqual(figures.meta_get(meta, "imu", "missing", 1.0), 1.0)
+
+
+class TargetsTest(unittest.TestCase):
+    def fig(self, ate, cpu_s_per_s, rtf, saturated=0):
+        return {"ate_rmse_m": ate, "cpu_s_per_s": cpu_s_per_s, "rtf_cpu": rtf,
+                "saturated_gyro": saturated}
+
+    def test_error_cpu_and_speed_targets(self):
+        run = {"peers": {"best_ate_m": 0.01, "cheapest_cpu_s_per_s": 0.4}}
+        good = targets.verdicts(self.fig(0.006, 0.1, 12.0), run, TARGETS)
+        self.assertEqual(targets.summary(good), "met")
+        bad = targets.verdicts(self.fig(0.008, 0.25, 9.0), run, TARGETS)
+        self.assertEqual([v[3] for v in bad], [False, False, False])
+
+    def test_saturation_target_needs_clipped_samples(self):
+        run = {"target": {"tracked_ate_m": 0.25}}
+        self.assertTrue(targets.verdicts(self.fig(0.1, 0.1, 20, 100), run, TARGETS)[0][3])
+        self.assertFalse(targets.verdicts(self.fig(0.1, 0.1, 20, 0), run, TARGETS)[0][3])
+        self.assertFalse(targets.verdicts(self.fig(3.0, 0.1, 20, 100), run, TARGETS)[0][3])
+
+    def test_comparison_run_has_no_targets(self):
+        self.assertEqual(targets.verdicts(self.fig(80, 0.1, 20), {"comparison_only": True},
+                                          TARGETS), [])
+
+
+class SuiteTest(unittest.TestCase):
+    def test_simulate_args_and_key(self):
+        opts = {"scene": "campus", "accel_in_g": True, "moving_start": False, "duration": 30}
+        self.assertEqual(suite.simulate_args(opts),
+                         ["--accel-in-g", "--duration", "30", "--scene", "campus"])
+        self.assertNotEqual(suite.recording_key(opts),
+                            suite.recording_key(dict(opts, duration=31)))
+        self.assertEqual(suite.recording_key(opts), suite.recording_key(dict(opts)))
+
+    def test_shipped_suite_loads_and_quick_shortens(self):
+        path = os.path.join(os.path.dirname(__file__), "..", "..", "benchmark", "suite.yaml")
+        s = suite.load_suite(path)
+        runs = suite.select_runs(s, quick=True)
+        self.assertTrue(all(r["simulate"]["duration"] <= 20 for r in runs))
+        with self.assertRaises(suite.SuiteError):
+            suite.select_runs(s, only="no_such_run")
+
+
+if __name__ == "__main__":
+    unittest.main()
