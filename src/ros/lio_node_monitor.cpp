@@ -19,8 +19,7 @@ double silentFor(double last_s, double now_s) { return last_s < 0.0 ? now_s : no
 
 // "topics carrying sensor_msgs/Imu: /a, /b" or a hint that none does; notes the wrong type when
 // the subscribed topic exists with another one.
-std::string describeCandidates(const std::string& topic, const std::string& type_name,
-                               const std::vector<std::string>& types,
+std::string describeCandidates(const std::string& topic, const std::vector<std::string>& types,
                                const std::string& own_namespace) {
   ros::master::V_TopicInfo topics;
   if (!ros::master::getTopics(topics)) return "the ROS master did not answer";
@@ -43,9 +42,11 @@ std::string describeCandidates(const std::string& topic, const std::string& type
     text << topic << " is advertised as " << topic_type << "; ";
   }
   if (matches.empty()) {
-    text << "no topic carries " << type_name << ": is the driver running?";
+    text << "no topic carries ";
+    for (std::size_t i = 0; i < types.size(); ++i) text << (i ? " or " : "") << types[i];
+    text << ": is the driver running?";
   } else {
-    text << "topics carrying " << type_name << ": ";
+    text << "topics of that type: ";
     for (std::size_t i = 0; i < matches.size(); ++i) text << (i ? ", " : "") << matches[i];
   }
   return text.str();
@@ -81,7 +82,7 @@ void LioNode::warnIfSilent(const char* type_name, const std::vector<std::string>
   if (it != last_silence_warning_s_.end() && now_s - it->second < kSilenceWarningPeriodS) return;
   last_silence_warning_s_[topic] = now_s;
   ROS_WARN("pointwise_lio: no %s on %s for %.1f s (%s)", type_name, topic.c_str(), silent_s,
-           describeCandidates(topic, type_name, types, pnh_.getNamespace()).c_str());
+           describeCandidates(topic, types, pnh_.getNamespace()).c_str());
 }
 
 void LioNode::diagnoseInputs(diagnostic_updater::DiagnosticStatusWrapper& status) {
