@@ -8,7 +8,7 @@
 namespace pointwise_lio::regression {
 namespace {
 
-// Measured: 6.6 cm ATE with the check, 781 m without it (30 s).
+// Measured: 2.8 cm ATE with the check, hundreds of metres without it (30 s).
 TEST(RegressionAggressive, SaturationCheckKeepsTrackWhereTheUncheckedFilterFails) {
   sim::SimConfig sc;
   sc.scene = "campus";

@@ -18,7 +18,7 @@ sim::Recording handheld(double duration_s) {
   return sim::simulate(sc);
 }
 
-// Measured 3.9 mm ATE, 4 cm end-point drift over 20 s (4600 fused points per scan).
+// Measured 1.8 mm ATE, 1.2 cm end-point drift over 20 s (4600 fused points per scan).
 TEST(RegressionHandheld, Os1_64CampusTwentySecondsWithinTwoCentimetres) {
   const sim::Recording rec = handheld(20.0);
   const RunScore s = runPipeline(rec, configFor(rec));
@@ -30,14 +30,12 @@ TEST(RegressionHandheld, Os1_64CampusTwentySecondsWithinTwoCentimetres) {
   EXPECT_EQ(s.saturated_gyro, 0u);
 }
 
-// With the point noise set to cover the map's correlated errors (0.5 m), the 6-dof pose NEES
-// averaged over a 10 s run lies within the 5 %..95 % chi-square(6) quantiles [1.64, 12.59]
-// (measured 7.4). With the default 0.02 m the filter is overconfident (NEES in the hundreds).
+// With the default point noise (0.2 m, which covers the map's correlated errors) the 6-dof
+// pose NEES averaged over a 10 s run lies within the 5 %..95 % chi-square(6) quantiles
+// [1.64, 12.59] (measured 4.1). With 0.02 m the filter is overconfident (NEES ~250).
 TEST(RegressionHandheld, PoseNeesWithinChiSquareBounds) {
   const sim::Recording rec = handheld(10.0);
-  core::PipelineConfig config = configFor(rec);
-  config.lidar.point_noise_m = 0.5;
-  const RunScore s = runPipeline(rec, config);
+  const RunScore s = runPipeline(rec, configFor(rec));
   EXPECT_GT(s.mean_pose_nees, 1.64);
   EXPECT_LT(s.mean_pose_nees, 12.59);
   EXPECT_LT(s.ate_m, 0.02);

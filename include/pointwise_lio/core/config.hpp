@@ -68,7 +68,9 @@ struct LidarConfig {
   /// After downsampling, at most this many points per scan, chosen evenly (0: no limit). Bounds
   /// the CPU per scan in large open scenes without thinning small indoor ones.
   int max_points_per_scan = 5000;
-  double point_noise_m = 0.02;  ///< std of the point-to-plane residual
+  /// Std of the point-to-plane residual. Larger than the range noise on purpose: it also covers
+  /// the map's errors, which are correlated over the thousands of points of a scan.
+  double point_noise_m = 0.2;
 
   template <class V>
   void visit(V& v) {

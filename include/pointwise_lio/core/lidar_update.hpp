@@ -47,7 +47,7 @@ struct PointUpdateConfig {
   double plane_threshold_m = 0.1;
   double max_residual_m = 0.5;
   double residual_gate_sigma = 4.0;  ///< reject r^2 > gate^2 * innovation variance
-  double point_noise_m = 0.02;
+  double point_noise_m = 0.2;
 };
 
 enum class PointOutcome { kFused, kRejected, kNoPlane };
