@@ -4,6 +4,7 @@ import os
 import platform
 
 from . import report
+from .suite import simulate_args
 
 DEFINITIONS = """\
 - **ATE RMSE / max**: translation error of the IMU-frame trajectory (`trajectory.tum`, every
@@ -55,6 +56,17 @@ def machine():
     return {"nproc": os.cpu_count(), "cpu": model, "kernel": platform.release(), "load": load}
 
 
+def runs_list(runs):
+    lines = ["Runs (`benchmark/suite.yaml`; config = `config/<name>.yaml` then the recording's "
+             "`pointwise_lio.yaml`):", ""]
+    for r in runs:
+        lines.append("- `{}`: {}; config `{}`{}; `scripts/simulate {}`".format(
+            r["name"], r.get("title", ""), r["config"],
+            "".join(" `--set {}`".format(x) for x in r.get("set", [])),
+            " ".join(simulate_args(r["simulate"]))))
+    return "\n".join(lines)
+
+
 def profile_section(profile):
     if profile is None:
         return "Not profiled in this invocation (`--profile RUN`)."
@@ -82,7 +94,7 @@ def write(path, ctx):
         "quoted from issue 4 and were not measured here.".format(
             ctx["command"], datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M"), m["nproc"],
             m["cpu"], m["kernel"], m["load"]),
-        "", "## Results", "", report.md_table(head, rows), "",
+        "", "## Results", "", report.md_table(head, rows), "", runs_list(ctx["runs"]), "",
         "## Against the peers and the targets", "",
         "Targets (issue 4): ATE <= {error_ratio:g} x the best peer, CPU <= {cpu_ratio:g} x the "
         "cheapest peer, replay >= {min_real_time_factor:g}x real time, tracked on the saturating "

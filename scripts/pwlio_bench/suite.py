@@ -42,8 +42,9 @@ def select_runs(suite, only=None, quick=False, long_run=False, long_duration=Non
             r["simulate"] = dict(r["simulate"], duration=r.get("quick_duration", 10))
     if long_run and suite.get("long"):
         r = dict(suite["long"], long=True)
-        if long_duration:
-            r["simulate"] = dict(r["simulate"], duration=long_duration)
+        if long_duration:  # 600.0 and 600 name the same recording
+            duration = int(long_duration) if float(long_duration).is_integer() else long_duration
+            r["simulate"] = dict(r["simulate"], duration=duration)
         runs.append(r)
     return runs
 
