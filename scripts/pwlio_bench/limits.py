@@ -9,10 +9,10 @@ GROUPS = [
     ("propagation / IMU update", ("propagat", "Propagat", "ransition", "imu", "Imu",
                                   "predict")),
     ("SO(3) operations", ("so3::",)),
-    ("downsampling / voxel grid", ("voxel", "Voxel", "downsampl", "Downsampl")),
+    ("downsampling / voxel grid", ("voxel", "Voxel", "downsampl", "Downsampl", "preprocess")),
     ("message conversion / bag reading", ("Cloud", "cloud", "convert", "Livox", "PointCloud2",
                                           "rosbag", "deserial", "serializ", "Bag", "bz2",
-                                          "lz4", "read", "fread")),
+                                          "lz4", "read", "_copy_to_iter", "copy_user")),
     ("memory allocation / copies", ("malloc", "free", "memcpy", "memmove", "operator new",
                                     "operator delete", "_int_")),
     ("math library", ("sqrt", "sin", "cos", "atan", "exp", "Eigen")),
@@ -32,9 +32,9 @@ def limits_text(results, profile):
     for f, _ in results:
         pipeline_s = f["scan_ms_p50"] * f["scans"] / 1000.0  # median-based estimate
         if f["cpu_s"] > 0:
-            lines.append("- `{}`: pipeline ~{:.0f} % of the process CPU (scan p50 x scans = "
-                         "{:.1f} s of {:.1f} s); the rest is bag reading, message conversion and "
-                         "output.".format(f["name"], 100.0 * pipeline_s / f["cpu_s"], pipeline_s,
+            lines.append("- `{}`: the pipeline takes ~{:.0f} % of the process CPU (estimate: "
+                         "scan p50 x scans = {:.1f} s of {:.1f} s); the rest is bag reading, "
+                         "message conversion and output.".format(f["name"], 100.0 * pipeline_s / f["cpu_s"], pipeline_s,
                                           f["cpu_s"]))
     if profile and profile[0]:
         totals = {}
@@ -42,8 +42,8 @@ def limits_text(results, profile):
             totals[group_of(sym)] = totals.get(group_of(sym), 0.0) + pct
         ranked = sorted(totals.items(), key=lambda kv: -kv[1])
         lines.append("")
-        lines.append("Profile of the `{}` run grouped by kind (share of the functions listed "
-                     "below, which have >= 0.5 % self time each): {}.".format(
+        lines.append("Profile of the `{}` run grouped by kind (self time summed over the "
+                     "functions listed below, each >= 0.5 % of all samples): {}.".format(
                          profile[2], "; ".join("{} {:.0f} %".format(g, p) for g, p in ranked)))
         top = ", ".join("`{}` ({:.0f} %)".format(s.split("(")[0].split("<")[0].strip()[-60:], p)
                         for p, s in profile[0][:3])

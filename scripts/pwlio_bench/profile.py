@@ -39,7 +39,10 @@ def _perf(cmd, env, tmp):
         if not text or text.startswith("#") or "%" not in text.split()[0]:
             continue
         pct, rest = text.split(None, 1)
-        symbol = " ".join(rest.split("] ", 1)[-1].split())
+        words = rest.split("] ", 1)[-1].split()
+        while words and words[-1] == "-":  # empty columns perf prints after the symbol
+            words.pop()
+        symbol = " ".join(words)
         rows.append((float(pct.rstrip("%")), symbol))
     return rows[:TOP], "perf record -e cpu-clock -F 999 (software clock; this VM has no "\
         "hardware counters: `perf stat -e instructions true` reports <not supported>)"
