@@ -34,8 +34,8 @@ def limits_text(results, profile):
         if f["cpu_s"] > 0:
             lines.append("- `{}`: the pipeline takes ~{:.0f} % of the process CPU (estimate: "
                          "scan p50 x scans = {:.1f} s of {:.1f} s); the rest is bag reading, "
-                         "message conversion and output.".format(f["name"], 100.0 * pipeline_s / f["cpu_s"], pipeline_s,
-                                          f["cpu_s"]))
+                         "message conversion and output.".format(
+                             f["name"], 100.0 * pipeline_s / f["cpu_s"], pipeline_s, f["cpu_s"]))
     if profile and profile[0]:
         totals = {}
         for pct, sym in profile[0]:
