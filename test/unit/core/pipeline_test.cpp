@@ -129,6 +129,61 @@ TEST(Pipeline, CountsInvalidAndLateInput) {
   EXPECT_EQ(out.scans[0].points_late, c.points_dropped_late);
 }
 
+// KNOWN FAILURE, disabled so that it stays visible (run with --gtest_also_run_disabled_tests):
+// a start already moving at ~2 m/s initialises (InitStatus says "moving start") but the
+// first scan then builds the map with the IMU-only prediction from v = 0, and the filter
+// does not recover (4.6 m error after 6 s). See docs/ESTIMATOR.md, limitations.
+TEST(Pipeline, DISABLED_MovingStartConverges) {
+  test::SyntheticConfig sc;
+  sc.static_s = -2.0;  // already moving at the first sample
+  sc.motion_scale = 2.0;
+  sc.duration_s = 6.0;
+  sc.gyro_noise = 0.005;
+  sc.accel_noise = 0.05;
+  const PipelineConfig pc = testConfig();
+  const std::vector<ImuSample> imu = test::makeImu(sc);
+  const std::vector<Scan> scans = test::makeScans(sc);
+  Pipeline pipeline(pc);
+  RunResult r;
+  std::size_t next_scan = 0;
+  for (const ImuSample& s : imu) {
+    pipeline.addImu(s);
+    while (next_scan < scans.size() && scans[next_scan].stamp + sc.scan_period_s <= s.t) {
+      pipeline.addScan(scans[next_scan++]);
+    }
+    append(pipeline.process(), r);
+  }
+  append(pipeline.flush(), r);
+  ASSERT_EQ(pipeline.initStatus().state, InitState::kInitialized);
+  EXPECT_FALSE(pipeline.initStatus().static_start);
+  ASSERT_GT(r.odometry.size(), 500u);
+  // The world frame is the gravity-aligned first pose: compare motion relative to it.
+  const Odometry& first = r.odometry.front();
+  const test::Pose gt0 = test::truePose(sc, first.t - sc.t0);
+  const Eigen::Matrix3d R_est0 = first.q_world_imu.toRotationMatrix();
+  double late_error = 0.0;
+  for (const Odometry& o : r.odometry) {
+    if (o.t - sc.t0 < sc.duration_s - 2.0) continue;  // after convergence
+    const test::Pose gt = test::truePose(sc, o.t - sc.t0);
+    const Eigen::Vector3d d_gt = gt0.R_world_imu.transpose() * (gt.p_world_imu - gt0.p_world_imu);
+    const Eigen::Vector3d d_est = R_est0.transpose() * (o.p_world_imu - first.p_world_imu);
+    late_error = std::max(late_error, (d_gt - d_est).norm());
+  }
+  EXPECT_LT(late_error, 0.15) << "relative position error in the last 2 s";
+}
+
+TEST(Pipeline, OdometryEveryNPoints) {
+  test::SyntheticConfig sc;
+  sc.duration_s = 2.0;
+  PipelineConfig pc = testConfig();
+  pc.odometry_every_n_points = 100;
+  const RunResult r = runInOrder(sc, pc);
+  std::size_t fused = 0;
+  for (const ScanReport& s : r.scans) fused += s.points_fused;
+  const std::size_t imu_odometry = 2 * 200 - 100;  // after the 0.5 s initialisation window
+  EXPECT_GT(r.odometry.size(), imu_odometry + fused / 100 - 20);
+}
+
 TEST(Pipeline, ResetClearsStateAndMap) {
   test::SyntheticConfig sc;
   sc.duration_s = 2.0;
