@@ -25,9 +25,10 @@ DEFINITIONS = """\
 - **peak RSS**: the runner's own peak (`peak_rss_mb`, getrusage maxrss). **RSS growth**:
   VmRSS of the `run_bag` process sampled from `/proc/<pid>/status` every 0.5 s by this script,
   at the end of the run minus at the first data minute (half the run when it is shorter than
-  two minutes). The data time of a sample is estimated from the bytes the process has read
-  (`rchar` in `/proc/<pid>/io`) as a fraction of the bag size, since the bag is written in time
-  order at a near-constant byte rate.
+  two minutes). The data time of a sample is estimated from the offset of the runner's read
+  position in the bag (`pos` in `/proc/<pid>/fdinfo/<fd>`) as a fraction of the bag size,
+  since the bag is written in time order at a near-constant byte rate (the bytes read,
+  `rchar`, are no proxy: rosbag reads ~1.45x the bag, at a rate that changes along the run).
 - **odom Hz**: poses in `trajectory.tum` per data second (first to last pose).
 - **latency** (derived, not timed): from a point's timestamp to the odometry output that
   includes it, in the offline runner. A point at time t of a sweep [t0, t0+T] arrives in the

@@ -33,16 +33,18 @@ def odometry_rate(est):
 
 
 def data_progress(samples, bag_bytes, duration_s):
-    """Data time (s) reached at each sample, estimated from the bytes read from the bag.
+    """Data time (s) reached at each sample, from the bag offset the runner reads at.
 
-    The bag holds messages in time order at a near-constant byte rate, so the fraction of the
-    bag read is the fraction of the data replayed (the reader's buffer makes it run slightly
-    ahead). Returns None without samples.
+    The bag holds its messages in time order at a near-constant byte rate, so the offset as a
+    fraction of the bag size is the fraction of the data replayed. rosbag reads the index at the
+    end of the file when it opens the bag; the backward running minimum removes that excursion
+    (and keeps the progress monotonic). Returns None without samples.
     """
     if not samples or not bag_bytes:
         return None
-    read = np.array([s[3] for s in samples], dtype=float)
-    return np.clip(read / bag_bytes, 0.0, 1.0) * duration_s
+    offset = np.array([s[3] for s in samples], dtype=float)
+    offset = np.minimum.accumulate(offset[::-1])[::-1]
+    return np.clip(offset / bag_bytes, 0.0, 1.0) * duration_s
 
 
 def cpu_per_scan_series(samples, progress, scan_period_s):

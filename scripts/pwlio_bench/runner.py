@@ -53,28 +53,47 @@ def _read_yaml(path):
         return yaml.safe_load(f)
 
 
-def _proc_sample(pid):
-    """(VmRSS MB, process CPU s, bytes read) of a live process, or None when it is gone."""
+def _bag_position(pid, bag_path):
+    """Offset of the run's read position in the bag (/proc/<pid>/fdinfo), or None.
+
+    rosbag reads the messages in file order (after the index at the end, read at open), so the
+    offset tracks the replayed data time. The bytes read (rchar) do not: rosbag reads up to 1.5x
+    the bag, at a rate that changes along the run.
+    """
+    fd_dir = "/proc/{}/fd".format(pid)
+    try:
+        for fd in os.listdir(fd_dir):
+            if os.path.realpath(os.path.join(fd_dir, fd)) == bag_path:
+                with open("/proc/{}/fdinfo/{}".format(pid, fd), "r") as f:
+                    return next(int(l.split()[1]) for l in f if l.startswith("pos:"))
+    except (OSError, StopIteration, ValueError):
+        pass
+    return None
+
+
+def _proc_sample(pid, bag_path):
+    """(VmRSS MB, process CPU s, bag read offset) of a live process, or None when it is gone."""
     try:
         with open("/proc/{}/status".format(pid), "r") as f:
             rss_kb = next(int(l.split()[1]) for l in f if l.startswith("VmRSS:"))
         with open("/proc/{}/stat".format(pid), "r") as f:
             fields = f.read().rsplit(")", 1)[1].split()
         cpu_s = (int(fields[11]) + int(fields[12])) / CLOCK_TICKS  # utime + stime
-        with open("/proc/{}/io".format(pid), "r") as f:
-            rchar = next(int(l.split()[1]) for l in f if l.startswith("rchar:"))
     except (OSError, StopIteration, IndexError, ValueError):
         return None
-    return rss_kb / 1024.0, cpu_s, rchar
+    return rss_kb / 1024.0, cpu_s, _bag_position(pid, bag_path)
 
 
 def run_bag(root, recording, config, overrides, output, log):
     """Runs scripts/run_bag, sampling its RSS, CPU and read bytes every SAMPLE_PERIOD_S.
 
-    Returns the samples as a list of (wall s, RSS MB, CPU s, bytes read). scripts/run_bag
+    Returns the samples as a list of (wall s, RSS MB, CPU s, bag offset or None).
+    The bag offset of a sample before the bag is open (or after it is closed) is the last
+    known one (0 before). scripts/run_bag
     exec()s the runner, so the sampled pid is run_bag itself after the environment set-up.
     """
-    cmd = [os.path.join(root, "scripts", "run_bag"), "--bag", os.path.join(recording, "data.bag"),
+    bag = os.path.realpath(os.path.join(recording, "data.bag"))
+    cmd = [os.path.join(root, "scripts", "run_bag"), "--bag", bag,
            "--config", os.path.join(root, "config", config + ".yaml"),
            "--config", os.path.join(recording, "pointwise_lio.yaml"), "--output", output,
            "--quiet"]
@@ -85,11 +104,12 @@ def run_bag(root, recording, config, overrides, output, log):
     os.makedirs(output, exist_ok=True)
     with open(os.path.join(output, "run_bag.log"), "w", encoding="utf-8") as out:
         proc = subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT)
-        start, samples = time.monotonic(), []
+        start, samples, offset = time.monotonic(), [], 0
         while proc.poll() is None:
-            sample = _proc_sample(proc.pid)
+            sample = _proc_sample(proc.pid, bag)
             if sample:
-                samples.append((time.monotonic() - start,) + sample)
+                offset = sample[2] if sample[2] is not None else offset
+                samples.append((time.monotonic() - start, sample[0], sample[1], offset))
             time.sleep(SAMPLE_PERIOD_S)
     if proc.returncode != 0:
         with open(os.path.join(output, "run_bag.log"), "r", encoding="utf-8") as f:

@@ -15,7 +15,7 @@ TARGETS = {"error_ratio": 0.7, "cpu_ratio": 0.5, "min_real_time_factor": 10.0}
 
 
 def samples_linear(n, bag_bytes, cpu_per_sample, rss_start=50.0, rss_slope=0.0):
-    """(wall, rss, cpu, rchar) samples of a run reading the bag at a constant rate."""
+    """(wall, rss, cpu, bag offset) samples of a run reading the bag at a constant rate."""
     return [(0.5 * i, rss_start + rss_slope * i, cpu_per_sample * i, bag_bytes * i / (n - 1))
             for i in range(n)]
 
@@ -24,6 +24,13 @@ class FiguresTest(unittest.TestCase):
     def test_progress_maps_read_bytes_to_data_time(self):
         s = samples_linear(11, 1000, 0.1)
         np.testing.assert_allclose(figures.data_progress(s, 1000, 60.0), np.linspace(0, 60, 11))
+
+    def test_progress_ignores_the_index_read_at_open(self):
+        s = samples_linear(11, 1000, 0.1)
+        s[1] = s[1][:3] + (990,)  # rosbag reads the index at the end of the file first
+        progress = figures.data_progress(s, 1000, 60.0)
+        self.assertAlmostEqual(progress[1], 12.0)  # takes the next sample's offset
+        self.assertTrue(np.all(np.diff(progress) >= 0))
 
     def test_cpu_per_scan_is_cpu_over_replayed_scans(self):
         # 10 samples over 60 s of data: 6 s (= 60 scans of 0.1 s) per step, 0.3 CPU s per step
