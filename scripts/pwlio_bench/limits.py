@@ -67,7 +67,10 @@ def long_text(long_results, recordings):
                     _f(gen.get("cpu_s")), _f(gen.get("wall_s")), rss.get("early_mb", 0.0),
                     rss.get("mark_s", 0.0), rss.get("end_mb", 0.0), rss.get("growth_mb", 0.0),
                     rss.get("sampled_peak_mb", 0.0), f["peak_rss_mb"],
-                    _f(f["ate_rmse_m"], "{:.3f}"), f["path_m"] or 0.0, f["cpu_s_per_s"]))
+                    _f(f["ate_rmse_m"], "{:.3f}"), f["path_m"] or 0.0, f["cpu_s_per_s"])
+            + " The simulator keeps the whole recording in memory before it writes the bag "
+            "(docs/SIMULATOR.md), so its peak memory grows with the duration; that, not the "
+            "odometry, bounds the length generated on this machine.")
 
 
 def _f(value, fmt="{:.0f}"):
