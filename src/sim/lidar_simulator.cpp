@@ -51,7 +51,7 @@ class PoseTable {
 }  // namespace
 
 void simulateLidar(const SimConfig& config, const Trajectory& trajectory, const Scene& scene,
-                   const LidarModel& lidar, Recording& out) {
+                   const LidarModel& lidar, Recording& out, const ScanSink& sink) {
   Random rng(config.seed, kLidarStream);
   const LidarSpec& spec = lidar.spec();
   const double period = spec.scan_period_s;
@@ -93,8 +93,14 @@ void simulateLidar(const SimConfig& config, const Trajectory& trajectory, const 
       channels.column.push_back(ray.column);
       channels.reflectivity.push_back(static_cast<std::uint8_t>(reflectivity));
     }
-    out.scans.push_back(std::move(scan));
-    out.channels.push_back(std::move(channels));
+    ++out.scan_count;
+    out.point_count += scan.points.size();
+    if (sink) {
+      sink(out, scan, channels);
+    } else {
+      out.scans.push_back(std::move(scan));
+      out.channels.push_back(std::move(channels));
+    }
   }
 }
 

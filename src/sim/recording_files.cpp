@@ -67,8 +67,6 @@ void writeGroundTruthTum(const std::string& path, const Recording& rec) {
 void writeMetaYaml(const std::string& path, const Recording& rec, const BagDescription& bag) {
   const SimConfig& c = rec.config;
   const LidarSpec& l = rec.lidar;
-  size_t points = 0;
-  for (const auto& s : rec.scans) points += s.points.size();
   std::ofstream out = openFile(path);
   out << "# Simulated recording (scripts/simulate); docs/SIMULATOR.md explains every entry.\n"
       << "generator: pointwise_lio simulate\n"
@@ -88,7 +86,7 @@ void writeMetaYaml(const std::string& path, const Recording& rec, const BagDescr
       << "\n  layout: " << quoted(bag.cloud_layout) << "\n  time_field: " << bag.time_field
       << "\n  organized: " << (l.organized ? "true" : "false") << "\n  rings: " << l.rings
       << "\n  columns: " << l.columns << "\n  scan_period: " << num(rec.scan_period_s)
-      << "\n  scans: " << rec.scans.size() << "\n  points: " << points
+      << "\n  scans: " << rec.scan_count << "\n  points: " << rec.point_count
       << "\n  min_range: " << num(l.min_range_m) << "\n  max_range: " << num(l.max_range_m)
       << "\n  range_noise: " << num(c.noise_free ? 0.0 : c.range_noise_m)
       << "\n  dropout_probability: " << num(c.noise_free ? 0.0 : c.dropout_probability) << "\n"

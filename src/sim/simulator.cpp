@@ -51,7 +51,9 @@ void validate(const SimConfig& c) {
           c.start_time_s);
 }
 
-Recording simulate(const SimConfig& config) {
+Recording simulate(const SimConfig& config) { return simulate(config, ScanSink()); }
+
+Recording simulate(const SimConfig& config, const ScanSink& on_scan) {
   const auto wall_start = std::chrono::steady_clock::now();
   validate(config);
   const Scene scene = makeScene(config.scene);
@@ -74,7 +76,7 @@ Recording simulate(const SimConfig& config) {
     out.q_imu_lidar = config.q_imu_lidar.normalized();
   }
   detail::simulateImu(config, trajectory, out);
-  if (config.lidar_enabled) detail::simulateLidar(config, trajectory, scene, lidar, out);
+  if (config.lidar_enabled) detail::simulateLidar(config, trajectory, scene, lidar, out, on_scan);
   out.generation_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return out;

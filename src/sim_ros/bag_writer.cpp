@@ -52,29 +52,47 @@ BagDescription describe(const Recording& rec, const BagOptions& o) {
   return d;
 }
 
-void writeScan(rosbag::Bag& bag, const Recording& rec, size_t k, const BagDescription& d,
+void writeScan(rosbag::Bag& bag, const ScanView& v, const BagDescription& d,
                const BagOptions& o, const ros::Time& when) {
-  const std::string& topic = rec.lidar.lidar_topic;
-  const std::string& family = rec.lidar.family;
+  const std::string& topic = v.lidar.lidar_topic;
+  const std::string& family = v.lidar.family;
   if (family == "ouster") {
-    bag.write(topic, when, ousterCloud(rec, k));
+    bag.write(topic, when, ousterCloud(v));
   } else if (family == "velodyne") {
-    bag.write(topic, when, velodyneCloud(rec, k, o.time_field));
+    bag.write(topic, when, velodyneCloud(v, o.time_field));
   } else if (family == "hesai") {
-    bag.write(topic, when, hesaiCloud(rec, k));
+    bag.write(topic, when, hesaiCloud(v));
   } else if (d.cloud_message_type == "livox_ros_driver/CustomMsg") {
-    bag.write(topic, when, livoxCustomMsg<ros1::livox1::CustomMsg>(rec, k));
+    bag.write(topic, when, livoxCustomMsg<ros1::livox1::CustomMsg>(v));
   } else if (d.cloud_message_type == "livox_ros_driver2/CustomMsg") {
-    bag.write(topic, when, livoxCustomMsg<ros1::livox2::CustomMsg>(rec, k));
+    bag.write(topic, when, livoxCustomMsg<ros1::livox2::CustomMsg>(v));
   } else {
-    bag.write(topic, when, livoxCloud(rec, k));
+    bag.write(topic, when, livoxCloud(v));
   }
 }
 
 }  // namespace
 
-BagDescription writeBag(const std::string& path, const Recording& rec, const BagOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+namespace {
+
+/// Adds the wall time of its scope to `total`.
+class ScopedTimer {
+ public:
+  explicit ScopedTimer(double& total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+  ~ScopedTimer() {
+    total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  double& total_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace
+
+BagWriter::BagWriter(const std::string& path, const Recording& rec, const BagOptions& options)
+    : path_(path), options_(options) {
+  ScopedTimer timer(busy_s_);
   if (options.livox_custom_msg && rec.lidar.family != "livox") {
     throw std::invalid_argument("livox_custom_msg: only for Livox models");
   }
@@ -84,30 +102,51 @@ BagDescription writeBag(const std::string& path, const Recording& rec, const Bag
   if (!options.time_field && rec.lidar.family != "velodyne") {
     throw std::invalid_argument("time_field: only Velodyne clouds can omit it");
   }
-  BagDescription d = describe(rec, options);
-  rosbag::Bag bag;
-  bag.setCompression(compressionType(options.compression));
-  bag.open(path, rosbag::bagmode::Write);
-  // Record time: IMU at its stamp, a scan when its sweep ends (both on the IMU clock).
-  size_t i = 0, k = 0;
-  std::uint32_t imu_seq = 0;
-  while (i < rec.imu.size() || k < rec.scans.size()) {
-    const double scan_done = k < rec.scans.size()
-                                 ? rec.scans[k].stamp - rec.config.lidar_time_offset_s +
-                                       rec.scan_period_s
-                                 : 1e300;
-    if (i < rec.imu.size() && rec.imu[i].t <= scan_done) {
-      bag.write(rec.lidar.imu_topic, ros::Time(rec.imu[i].t), imuMessage(rec, i, imu_seq++));
-      ++i;
-    } else {
-      writeScan(bag, rec, k, d, options, ros::Time(scan_done));
-      ++k;
-    }
+  description_ = describe(rec, options);
+  bag_.setCompression(compressionType(options.compression));
+  bag_.open(path, rosbag::bagmode::Write);
+}
+
+void BagWriter::writeImuUntil(const Recording& rec, double t) {
+  while (next_imu_ < rec.imu.size() && rec.imu[next_imu_].t <= t) {
+    const auto seq = static_cast<std::uint32_t>(next_imu_);
+    bag_.write(rec.lidar.imu_topic, ros::Time(rec.imu[next_imu_].t),
+               imuMessage(rec, next_imu_, seq));
+    ++next_imu_;
   }
-  bag.close();
-  d.write_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  d.bag_size_mb = static_cast<double>(std::filesystem::file_size(path)) / 1e6;
-  return d;
+}
+
+void BagWriter::addScan(const Recording& rec, const core::Scan& scan,
+                        const ScanChannels& channels) {
+  ScopedTimer timer(busy_s_);
+  // Record time: when the sweep ends, on the IMU clock.
+  const double done = scan.stamp - rec.config.lidar_time_offset_s + rec.scan_period_s;
+  writeImuUntil(rec, done);
+  const ScanView view{scan, channels, rec.lidar, rec.scan_period_s, scan_seq_++};
+  writeScan(bag_, view, description_, options_, ros::Time(done));
+}
+
+BagDescription BagWriter::finish(const Recording& rec) {
+  {
+    ScopedTimer timer(busy_s_);
+    writeImuUntil(rec, 1e300);
+    bag_.close();
+  }
+  description_.write_time_s = busy_s_;
+  description_.bag_size_mb = static_cast<double>(std::filesystem::file_size(path_)) / 1e6;
+  return description_;
+}
+
+BagDescription describeBag(const Recording& rec, const BagOptions& options) {
+  return describe(rec, options);
+}
+
+BagDescription writeBag(const std::string& path, const Recording& rec, const BagOptions& options) {
+  BagWriter writer(path, rec, options);
+  for (size_t k = 0; k < rec.scans.size(); ++k) {
+    writer.addScan(rec, rec.scans[k], rec.channels[k]);
+  }
+  return writer.finish(rec);
 }
 
 }  // namespace pointwise_lio::sim

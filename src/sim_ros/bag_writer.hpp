@@ -1,8 +1,12 @@
 // Writes a Recording as a ROS 1 bag through the rosbag C++ API: IMU and LiDAR messages in
-// the real drivers' layouts, in record-time order. Deterministic: the same recording gives
-// the same bytes.
+// the real drivers' layouts, in record-time order (IMU at its stamp, a scan when its sweep
+// ends). Deterministic: the same recording gives the same bytes. Scans can be streamed in as
+// simulate() makes them (BagWriter), so long recordings need little memory.
 #pragma once
 
+#include <rosbag/bag.h>
+
+#include <chrono>
 #include <string>
 
 #include "pointwise_lio/sim/recording_files.hpp"
@@ -17,7 +21,32 @@ struct BagOptions {
   std::string compression = "none";  ///< none | bz2 | lz4
 };
 
-/// Returns what was written (message type, layout, size, time) for meta.yaml.
+class BagWriter {
+ public:
+  /// `rec` (every call): the recording with its IMU samples and LiDAR spec complete; its
+  /// scans may be empty (streaming). Throws std::invalid_argument for options that do not fit
+  /// the LiDAR.
+  BagWriter(const std::string& path, const Recording& rec, const BagOptions& options);
+  /// Writes the IMU samples recorded before this scan ends, then the scan.
+  void addScan(const Recording& rec, const core::Scan& scan, const ScanChannels& channels);
+  /// Writes the remaining IMU samples, closes the bag; what was written, for meta.yaml.
+  BagDescription finish(const Recording& rec);
+
+ private:
+  void writeImuUntil(const Recording& rec, double t);
+  std::string path_;
+  BagOptions options_;
+  BagDescription description_;
+  rosbag::Bag bag_;
+  std::size_t next_imu_ = 0;
+  std::uint32_t scan_seq_ = 0;
+  double busy_s_ = 0.0;  ///< wall time spent writing
+};
+
+/// What writeBag() would write (message type, layout, time field) without writing.
+BagDescription describeBag(const Recording& rec, const BagOptions& options);
+
+/// All of a stored recording at once.
 BagDescription writeBag(const std::string& path, const Recording& rec, const BagOptions& options);
 
 }  // namespace pointwise_lio::sim

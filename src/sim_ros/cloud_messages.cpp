@@ -57,11 +57,11 @@ std::uint64_t toNs(double t) { return static_cast<std::uint64_t>(std::llround(t 
 
 }  // namespace
 
-sensor_msgs::PointCloud2 ousterCloud(const Recording& rec, size_t scan) {
-  const core::Scan& s = rec.scans[scan];
-  const ScanChannels& ch = rec.channels[scan];
+sensor_msgs::PointCloud2 ousterCloud(const ScanView& v) {
+  const core::Scan& s = v.scan;
+  const ScanChannels& ch = v.channels;
   sensor_msgs::PointCloud2 cloud;
-  cloud.header = header(s.stamp, rec.lidar.lidar_frame, static_cast<std::uint32_t>(scan));
+  cloud.header = header(s.stamp, v.lidar.lidar_frame, v.seq);
   CloudWriter w(cloud, 48);
   w.field("x", 0, PointField::FLOAT32);
   w.field("y", 4, PointField::FLOAT32);
@@ -72,10 +72,10 @@ sensor_msgs::PointCloud2 ousterCloud(const Recording& rec, size_t scan) {
   w.field("ring", 26, PointField::UINT16);
   w.field("ambient", 28, PointField::UINT16);
   w.field("range", 32, PointField::UINT32);
-  const int cols = rec.lidar.columns, rows = rec.lidar.rings;
+  const int cols = v.lidar.columns, rows = v.lidar.rings;
   w.resize(rows, cols);
   // Every cell carries its column time and ring, returns or not (as the driver does).
-  const double column_period = rec.scan_period_s / cols;
+  const double column_period = v.scan_period_s / cols;
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < cols; ++c) {
       const size_t cell = static_cast<size_t>(r) * cols + c;
@@ -96,11 +96,11 @@ sensor_msgs::PointCloud2 ousterCloud(const Recording& rec, size_t scan) {
   return cloud;
 }
 
-sensor_msgs::PointCloud2 velodyneCloud(const Recording& rec, size_t scan, bool time_field) {
-  const core::Scan& s = rec.scans[scan];
-  const ScanChannels& ch = rec.channels[scan];
+sensor_msgs::PointCloud2 velodyneCloud(const ScanView& v, bool time_field) {
+  const core::Scan& s = v.scan;
+  const ScanChannels& ch = v.channels;
   sensor_msgs::PointCloud2 cloud;
-  cloud.header = header(s.stamp, rec.lidar.lidar_frame, static_cast<std::uint32_t>(scan));
+  cloud.header = header(s.stamp, v.lidar.lidar_frame, v.seq);
   CloudWriter w(cloud, time_field ? 22 : 18);
   w.field("x", 0, PointField::FLOAT32);
   w.field("y", 4, PointField::FLOAT32);
@@ -118,11 +118,11 @@ sensor_msgs::PointCloud2 velodyneCloud(const Recording& rec, size_t scan, bool t
   return cloud;
 }
 
-sensor_msgs::PointCloud2 livoxCloud(const Recording& rec, size_t scan) {
-  const core::Scan& s = rec.scans[scan];
-  const ScanChannels& ch = rec.channels[scan];
+sensor_msgs::PointCloud2 livoxCloud(const ScanView& v) {
+  const core::Scan& s = v.scan;
+  const ScanChannels& ch = v.channels;
   sensor_msgs::PointCloud2 cloud;
-  cloud.header = header(s.stamp, rec.lidar.lidar_frame, static_cast<std::uint32_t>(scan));
+  cloud.header = header(s.stamp, v.lidar.lidar_frame, v.seq);
   CloudWriter w(cloud, 26);
   w.field("x", 0, PointField::FLOAT32);
   w.field("y", 4, PointField::FLOAT32);
@@ -142,11 +142,11 @@ sensor_msgs::PointCloud2 livoxCloud(const Recording& rec, size_t scan) {
   return cloud;
 }
 
-sensor_msgs::PointCloud2 hesaiCloud(const Recording& rec, size_t scan) {
-  const core::Scan& s = rec.scans[scan];
-  const ScanChannels& ch = rec.channels[scan];
+sensor_msgs::PointCloud2 hesaiCloud(const ScanView& v) {
+  const core::Scan& s = v.scan;
+  const ScanChannels& ch = v.channels;
   sensor_msgs::PointCloud2 cloud;
-  cloud.header = header(s.stamp, rec.lidar.lidar_frame, static_cast<std::uint32_t>(scan));
+  cloud.header = header(s.stamp, v.lidar.lidar_frame, v.seq);
   CloudWriter w(cloud, 48);
   w.field("x", 0, PointField::FLOAT32);
   w.field("y", 4, PointField::FLOAT32);
@@ -165,12 +165,12 @@ sensor_msgs::PointCloud2 hesaiCloud(const Recording& rec, size_t scan) {
 }
 
 template <class Msg>
-Msg livoxCustomMsg(const Recording& rec, size_t scan) {
-  const core::Scan& s = rec.scans[scan];
-  const ScanChannels& ch = rec.channels[scan];
+Msg livoxCustomMsg(const ScanView& v) {
+  const core::Scan& s = v.scan;
+  const ScanChannels& ch = v.channels;
   Msg msg;
   const double first = s.points.empty() ? s.stamp : s.points.front().t;
-  msg.header = header(first, rec.lidar.lidar_frame, static_cast<std::uint32_t>(scan));
+  msg.header = header(first, v.lidar.lidar_frame, v.seq);
   msg.timebase = toNs(first);
   msg.point_num = static_cast<std::uint32_t>(s.points.size());
   msg.points.resize(s.points.size());
@@ -187,8 +187,8 @@ Msg livoxCustomMsg(const Recording& rec, size_t scan) {
   return msg;
 }
 
-template ros1::livox1::CustomMsg livoxCustomMsg<ros1::livox1::CustomMsg>(const Recording&, size_t);
-template ros1::livox2::CustomMsg livoxCustomMsg<ros1::livox2::CustomMsg>(const Recording&, size_t);
+template ros1::livox1::CustomMsg livoxCustomMsg<ros1::livox1::CustomMsg>(const ScanView&);
+template ros1::livox2::CustomMsg livoxCustomMsg<ros1::livox2::CustomMsg>(const ScanView&);
 
 sensor_msgs::Imu imuMessage(const Recording& rec, size_t index, std::uint32_t seq) {
   const core::ImuSample& s = rec.imu[index];

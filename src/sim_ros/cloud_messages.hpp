@@ -10,28 +10,37 @@
 
 namespace pointwise_lio::sim {
 
+/// One scan with what its message needs.
+struct ScanView {
+  const core::Scan& scan;
+  const ScanChannels& channels;
+  const LidarSpec& lidar;
+  double scan_period_s;
+  std::uint32_t seq;
+};
+
 /// ouster_ros (0.10+): organised rings x columns, point_step 48: x y z @0/4/8 float32,
 /// intensity @16 float32, t @20 uint32 (ns after the header stamp = scan start),
 /// reflectivity @24 uint16, ring @26 uint16, ambient @28 uint16, range @32 uint32 (mm).
 /// Missing returns are zeros, as the driver writes them.
-sensor_msgs::PointCloud2 ousterCloud(const Recording& rec, size_t scan);
+sensor_msgs::PointCloud2 ousterCloud(const ScanView& v);
 
 /// velodyne_pointcloud XYZIRT: packed x y z intensity float32, ring uint16 @16, time float32
 /// @18 (s after the header stamp = scan start); point_step 22. Without the time field: XYZIR,
 /// point_step 18.
-sensor_msgs::PointCloud2 velodyneCloud(const Recording& rec, size_t scan, bool time_field);
+sensor_msgs::PointCloud2 velodyneCloud(const ScanView& v, bool time_field);
 
 /// livox_ros_driver2 PointCloud2: packed x y z intensity float32, tag uint8 @16, line uint8
 /// @17, timestamp float64 @18 (absolute ns); point_step 26.
-sensor_msgs::PointCloud2 livoxCloud(const Recording& rec, size_t scan);
+sensor_msgs::PointCloud2 livoxCloud(const ScanView& v);
 
 /// Hesai (HesaiLidar_General_ROS, the ROS 1 driver for the XT32): x y z @0/4/8 float32,
 /// intensity @16 float32, timestamp @24 float64 (absolute s), ring @32 uint16; point_step 48.
-sensor_msgs::PointCloud2 hesaiCloud(const Recording& rec, size_t scan);
+sensor_msgs::PointCloud2 hesaiCloud(const ScanView& v);
 
 /// Livox CustomMsg: timebase = first point (ns), offset_time ns after it.
 template <class Msg>
-Msg livoxCustomMsg(const Recording& rec, size_t scan);
+Msg livoxCustomMsg(const ScanView& v);
 
 /// sensor_msgs/Imu without orientation (orientation_covariance[0] = -1).
 sensor_msgs::Imu imuMessage(const Recording& rec, size_t index, std::uint32_t seq);

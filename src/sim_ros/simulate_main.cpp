@@ -8,6 +8,7 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -145,25 +146,39 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
+/// Simulates and writes the bag while the scans are made (only one scan in memory at a time).
+sim::Recording simulateToBag(const Options& o, sim::BagDescription& bag) {
+  const std::string path = (std::filesystem::path(o.output) / "data.bag").string();
+  std::unique_ptr<sim::BagWriter> writer;
+  sim::Recording rec = sim::simulate(
+      o.config, [&](const sim::Recording& so_far, const auto& scan, const auto& channels) {
+        if (!writer) writer = std::make_unique<sim::BagWriter>(path, so_far, o.bag);
+        writer->addScan(so_far, scan, channels);
+      });
+  if (!writer) writer = std::make_unique<sim::BagWriter>(path, rec, o.bag);
+  bag = writer->finish(rec);
+  return rec;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   try {
     const Options o = parse(argc, argv);
     std::filesystem::create_directories(o.output);
-    const sim::Recording rec = sim::simulate(o.config);
-    const std::filesystem::path dir(o.output);
     sim::BagDescription bag;
-    if (o.write_bag) bag = sim::writeBag((dir / "data.bag").string(), rec, o.bag);
+    sim::SimConfig config = o.config;
+    config.lidar_enabled = o.write_bag;  // --no-bag: text files only, no ray casting
+    const sim::Recording rec = o.write_bag ? simulateToBag(o, bag) : sim::simulate(config);
+    if (!o.write_bag) bag = sim::describeBag(rec, o.bag);
+    const std::filesystem::path dir(o.output);
     sim::writeGroundTruthTum((dir / "ground_truth.tum").string(), rec);
     sim::writeMetaYaml((dir / "meta.yaml").string(), rec, bag);
     sim::writeOdometryYaml((dir / "pointwise_lio.yaml").string(), rec, bag);
-    size_t points = 0;
-    for (const auto& s : rec.scans) points += s.points.size();
-    std::printf("simulate: %s/%s/%s %.1f s: %zu IMU samples, %zu scans, %zu points; simulated in "
-                "%.2f s, bag %.1f MB in %.2f s -> %s\n",
+    std::printf("simulate: %s/%s/%s %.1f s: %zu IMU samples, %zu scans, %zu points in %.2f s "
+                "(of which writing the %.1f MB bag %.2f s) -> %s\n",
                 o.config.scene.c_str(), o.config.trajectory.c_str(), o.config.lidar.c_str(),
-                o.config.duration_s, rec.imu.size(), rec.scans.size(), points,
+                o.config.duration_s, rec.imu.size(), rec.scan_count, rec.point_count,
                 rec.generation_time_s, bag.bag_size_mb, bag.write_time_s, o.output.c_str());
     return 0;
   } catch (const std::exception& e) {

@@ -5,7 +5,9 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -79,10 +81,21 @@ struct Recording {
   Eigen::Vector3d gyro_bias_initial = Eigen::Vector3d::Zero();   ///< rad/s, drawn
   Eigen::Vector3d accel_bias_initial = Eigen::Vector3d::Zero();  ///< m/s^2, drawn
   double generation_time_s = 0.0;        ///< wall-clock time simulate() took
+  std::size_t scan_count = 0;            ///< scans made (also when streamed)
+  std::size_t point_count = 0;           ///< points made (also when streamed)
 };
+
+/// Receives each scan as it is made, in time order. `so_far` is the recording without scans:
+/// its IMU samples, ground truth, LiDAR spec and extrinsic are already complete.
+using ScanSink = std::function<void(const Recording& so_far, const core::Scan& scan,
+                                    const ScanChannels& channels)>;
 
 /// Throws std::invalid_argument naming the field for unknown names or bad values.
 Recording simulate(const SimConfig& config);
+
+/// Same, but streams the scans to `on_scan` instead of storing them (bounded memory for long
+/// recordings): the returned Recording has empty scans and channels.
+Recording simulate(const SimConfig& config, const ScanSink& on_scan);
 
 /// Throws std::invalid_argument naming the field (also called by simulate()).
 void validate(const SimConfig& config);

@@ -49,6 +49,27 @@ TEST(Simulator, SameSeedSameRecordingOtherSeedOtherNoise) {
   EXPECT_EQ(a.ground_truth.back().p_world_imu, c.ground_truth.back().p_world_imu);
 }
 
+TEST(Simulator, StreamedScansEqualStoredScans) {
+  const Recording stored = simulate(small());
+  size_t k = 0;
+  bool same = true;
+  const Recording streamed = simulate(
+      small(), [&](const Recording& so_far, const core::Scan& scan, const ScanChannels& ch) {
+        EXPECT_EQ(so_far.imu.size(), stored.imu.size()) << "IMU complete before the scans";
+        same = same && k < stored.scans.size() &&
+               scan.points.size() == stored.scans[k].points.size() &&
+               ch.ring == stored.channels[k].ring &&
+               scan.points.back().p_lidar == stored.scans[k].points.back().p_lidar;
+        ++k;
+      });
+  EXPECT_TRUE(same);
+  EXPECT_EQ(k, stored.scans.size());
+  EXPECT_TRUE(streamed.scans.empty());
+  EXPECT_EQ(streamed.scan_count, stored.scan_count);
+  EXPECT_EQ(streamed.point_count, stored.point_count);
+  EXPECT_GT(stored.point_count, 10000u);
+}
+
 TEST(Simulator, GroundTruthAtImuRate) {
   SimConfig c = small();
   c.imu_rate_hz = 250.0;

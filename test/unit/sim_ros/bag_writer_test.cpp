@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <memory>
 
 #include "../../../src/sim_ros/bag_writer.hpp"
 #include "pointwise_lio/core/config.hpp"
@@ -57,6 +58,17 @@ TEST(BagWriter, SameSeedSameBytes) {
   SimConfig other = shortConfig("velodyne_vlp16");
   other.seed = 99;
   writeBag((dir / "c.bag").string(), simulate(other), o);
+  // Streamed while simulating (what scripts/simulate does): the same bytes again.
+  std::unique_ptr<BagWriter> writer;
+  const Recording rec = simulate(
+      shortConfig("velodyne_vlp16"),
+      [&](const Recording& so_far, const core::Scan& scan, const ScanChannels& channels) {
+        if (!writer) writer = std::make_unique<BagWriter>((dir / "d.bag").string(), so_far, o);
+        writer->addScan(so_far, scan, channels);
+      });
+  ASSERT_TRUE(writer);
+  writer->finish(rec);
+  EXPECT_EQ(bytes(dir / "a.bag"), bytes(dir / "d.bag"));
   EXPECT_GT(fs::file_size(dir / "a.bag"), 10000u);
   EXPECT_EQ(bytes(dir / "a.bag"), bytes(dir / "b.bag"));
   EXPECT_NE(bytes(dir / "a.bag"), bytes(dir / "c.bag"));
