@@ -32,16 +32,8 @@ install(TARGETS pointwise_lio_ros run_bag
 
 # ROS unit tests: one gtest per test/unit/ros/*_test.cpp. PCL only in the file writer test,
 # which loads the written PCD back with pcl::io::loadPCDFile.
-# catkin_add_gtest links gtest without its main(): add gtest_main to each of these tests.
 if(CATKIN_ENABLE_TESTING)
-  if(NOT TARGET GTest::gtest_main)
-    find_package(GTest QUIET)
-  endif()
-  set(PWLIO_GTEST_MAIN gtest_main)
-  if(TARGET GTest::gtest_main)
-    set(PWLIO_GTEST_MAIN GTest::gtest_main)
-  endif()
-  pwlio_add_gtests_in(test/unit/ros test_ros LIBS pointwise_lio_ros ${PWLIO_GTEST_MAIN})
+  pwlio_add_gtests_in(test/unit/ros test_ros LIBS pointwise_lio_ros)
   if(TARGET test_ros_file_io_test)
     find_package(PCL REQUIRED COMPONENTS common io)
     target_include_directories(test_ros_file_io_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

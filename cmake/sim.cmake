@@ -1,13 +1,6 @@
 # ROS-free simulator library (scenes, trajectories, IMU and LiDAR models), its unit tests and,
 # under catkin, the bag writer + `simulate` CLI and the tests that need ROS libraries.
 
-# catkin_add_gtest links gtest without its main(); link gtest_main for our tests.
-function(pwlio_sim_gtest_main target)
-  if(NOT PWLIO_CORE_ONLY AND TARGET ${target} AND TARGET GTest::gtest_main)
-    target_link_libraries(${target} GTest::gtest_main)
-  endif()
-endfunction()
-
 file(GLOB PWLIO_SIM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/sim/*.cpp)
 if(PWLIO_SIM_SOURCES)
   add_library(pointwise_lio_sim ${PWLIO_SIM_SOURCES})
@@ -17,11 +10,6 @@ if(PWLIO_SIM_SOURCES)
   set_target_properties(pointwise_lio_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
   pwlio_target_warnings(pointwise_lio_sim)
   pwlio_add_gtests_in(test/unit/sim test_sim LIBS pointwise_lio_sim)
-  file(GLOB PWLIO_SIM_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/unit/sim/*_test.cpp)
-  foreach(file ${PWLIO_SIM_TESTS})
-    get_filename_component(stem ${file} NAME_WE)
-    pwlio_sim_gtest_main(test_sim_${stem})
-  endforeach()
 endif()
 
 if(NOT PWLIO_CORE_ONLY)
@@ -56,7 +44,6 @@ if(NOT PWLIO_CORE_ONLY)
     # pointwise_lio_ros (cmake/ros.cmake, defined later) for its parameter loader.
     pwlio_add_gtest(test_sim_ros_${stem} SOURCES ${file} LIBS ${PWLIO_SIM_ROS_LIBS}
                     pointwise_lio_ros)
-    pwlio_sim_gtest_main(test_sim_ros_${stem})
     if(TARGET test_sim_ros_${stem})
       target_include_directories(test_sim_ros_${stem} PRIVATE
         ${PROJECT_SOURCE_DIR}/include ${catkin_INCLUDE_DIRS})

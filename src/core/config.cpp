@@ -4,16 +4,15 @@
 #include <cmath>
 #include <sstream>
 
+#include "pointwise_lio/core/param_check.hpp"
+
 namespace pointwise_lio::core {
 namespace {
 
-// One check mechanism for every parameter: name, value, the allowed range in words.
+// One check mechanism for every parameter (param_check.hpp): name, value, the allowed range.
 template <class T>
 void require(bool ok, const char* name, const T& value, const char* expected) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << "parameter '" << name << "' = " << value << " is invalid: expected " << expected;
-  throw ConfigError(msg.str());
+  requireParam(ok, name, value, expected);
 }
 
 void requirePositive(const char* name, double value) {

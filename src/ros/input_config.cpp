@@ -8,6 +8,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "pointwise_lio/core/param_check.hpp"
 #include "pointwise_lio/ros/params.hpp"
 
 namespace pointwise_lio::ros1 {
@@ -16,13 +17,7 @@ namespace {
 constexpr double kDegToRad = M_PI / 180.0;
 constexpr double kStandardGravity = 9.80665;  // m/s^2 per g, as datasheets use it
 
-template <class T>
-void require(bool ok, const char* name, const T& value, const char* expected) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << "parameter '" << name << "' = " << value << " is invalid: expected " << expected;
-  throw core::ConfigError(msg.str());
-}
+using core::requireParam;
 
 bool oneOf(const std::string& value, std::initializer_list<const char*> allowed) {
   return std::any_of(allowed.begin(), allowed.end(),
@@ -32,46 +27,46 @@ bool oneOf(const std::string& value, std::initializer_list<const char*> allowed)
 }  // namespace
 
 void CloudInputConfig::validate() const {
-  require(!time_field.empty(), "cloud/time_field", "\"\"", "auto, none or a field name");
-  require(oneOf(time_unit, {"auto", "s", "ms", "us", "ns"}), "cloud/time_unit", time_unit,
-          "one of: auto, s, ms, us, ns");
-  require(oneOf(time_reference, {"auto", "relative", "absolute"}), "cloud/time_reference",
-          time_reference, "one of: auto, relative, absolute");
-  require(std::isfinite(scan_period_s) && scan_period_s > 0.0 && scan_period_s <= 2.0,
-          "cloud/scan_period", scan_period_s, "a value in (0, 2] s");
-  require(oneOf(lidar_kind, {"auto", "spinning", "solid_state"}), "cloud/lidar_kind", lidar_kind,
-          "one of: auto, spinning, solid_state");
-  require(body_box.empty() || body_box.size() == 6, "cloud/body_box", body_box.size(),
-          "[] (off) or 6 values [min_x, min_y, min_z, max_x, max_y, max_z]");
+  requireParam(!time_field.empty(), "cloud/time_field", "\"\"", "auto, none or a field name");
+  requireParam(oneOf(time_unit, {"auto", "s", "ms", "us", "ns"}), "cloud/time_unit", time_unit,
+               "one of: auto, s, ms, us, ns");
+  requireParam(oneOf(time_reference, {"auto", "relative", "absolute"}), "cloud/time_reference",
+               time_reference, "one of: auto, relative, absolute");
+  requireParam(std::isfinite(scan_period_s) && scan_period_s > 0.0 && scan_period_s <= 2.0,
+               "cloud/scan_period", scan_period_s, "a value in (0, 2] s");
+  requireParam(oneOf(lidar_kind, {"auto", "spinning", "solid_state"}), "cloud/lidar_kind",
+               lidar_kind, "one of: auto, spinning, solid_state");
+  requireParam(body_box.empty() || body_box.size() == 6, "cloud/body_box", body_box.size(),
+               "[] (off) or 6 values [min_x, min_y, min_z, max_x, max_y, max_z]");
   if (body_box.size() == 6) {
     for (int i = 0; i < 3; ++i) {
-      require(std::isfinite(body_box[i]) && std::isfinite(body_box[i + 3]) &&
-                  body_box[i] < body_box[i + 3],
-              "cloud/body_box", body_box[i], "finite values with min < max on every axis");
+      requireParam(std::isfinite(body_box[i]) && std::isfinite(body_box[i + 3]) &&
+                       body_box[i] < body_box[i + 3],
+                   "cloud/body_box", body_box[i], "finite values with min < max on every axis");
     }
   }
-  require(oneOf(stamp, {"start", "end"}), "cloud/stamp", stamp, "start or end");
+  requireParam(oneOf(stamp, {"start", "end"}), "cloud/stamp", stamp, "start or end");
 }
 
 void ImuInputConfig::validate() const {
-  require(preset == "none" || findImuPreset(preset) != nullptr, "imu_input/preset", preset,
-          "one of: none, vn100, 3dm_gx5, bmi088, ouster");
-  require(R_imu_msg.size() == 9, "imu_input/R_imu_msg", R_imu_msg.size(),
-          "9 values (row-major 3x3 rotation matrix)");
+  requireParam(preset == "none" || findImuPreset(preset) != nullptr, "imu_input/preset", preset,
+               "one of: none, vn100, 3dm_gx5, bmi088, ouster");
+  requireParam(R_imu_msg.size() == 9, "imu_input/R_imu_msg", R_imu_msg.size(),
+               "9 values (row-major 3x3 rotation matrix)");
   const Eigen::Matrix3d R =
       Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(R_imu_msg.data());
   const double error = (R * R.transpose() - Eigen::Matrix3d::Identity()).norm();
-  require(R.allFinite() && error < 1e-3 && R.determinant() > 0.0, "imu_input/R_imu_msg", error,
-          "a proper rotation matrix (R R^T = I within 1e-3, det = +1)");
+  requireParam(R.allFinite() && error < 1e-3 && R.determinant() > 0.0, "imu_input/R_imu_msg", error,
+               "a proper rotation matrix (R R^T = I within 1e-3, det = +1)");
 }
 
 void InputConfig::validate() const {
-  require(!imu_topic.empty(), "imu_topic", "\"\"", "a topic name");
-  require(!lidar_topic.empty(), "lidar_topic", "\"\"", "a topic name");
-  require(oneOf(time_source, {"header", "receive"}), "time_source", time_source,
-          "header or receive");
-  require(std::isfinite(clock_mismatch_s) && clock_mismatch_s > 0.0, "clock_mismatch_s",
-          clock_mismatch_s, "a finite value > 0 s");
+  requireParam(!imu_topic.empty(), "imu_topic", "\"\"", "a topic name");
+  requireParam(!lidar_topic.empty(), "lidar_topic", "\"\"", "a topic name");
+  requireParam(oneOf(time_source, {"header", "receive"}), "time_source", time_source,
+               "header or receive");
+  requireParam(std::isfinite(clock_mismatch_s) && clock_mismatch_s > 0.0, "clock_mismatch_s",
+               clock_mismatch_s, "a finite value > 0 s");
   cloud.validate();
   imu_input.validate();
 }
@@ -106,21 +101,23 @@ namespace {
 void applyExtrinsicRotation(ParamTree& tree, core::LidarConfig& lidar) {
   ExtrinsicRotationInput alt;
   loadParams(tree, alt, "lidar/");
-  const int given = tree.has("lidar/extrinsic_rotation") + !alt.quaternion_xyzw.empty() +
-                    !alt.rpy.empty();
-  require(given <= 1, "lidar/extrinsic_rotation", given,
-          "only one of extrinsic_rotation, extrinsic_quaternion_xyzw, extrinsic_rpy");
+  const int given =
+      tree.has("lidar/extrinsic_rotation") + !alt.quaternion_xyzw.empty() + !alt.rpy.empty();
+  requireParam(given <= 1, "lidar/extrinsic_rotation", given,
+               "only one of extrinsic_rotation, extrinsic_quaternion_xyzw, extrinsic_rpy");
   Eigen::Matrix3d R;
   if (!alt.quaternion_xyzw.empty()) {
     const auto& q = alt.quaternion_xyzw;
-    require(q.size() == 4, "lidar/extrinsic_quaternion_xyzw", q.size(), "4 values [x, y, z, w]");
+    requireParam(q.size() == 4, "lidar/extrinsic_quaternion_xyzw", q.size(),
+                 "4 values [x, y, z, w]");
     const Eigen::Quaterniond quat(q[3], q[0], q[1], q[2]);
-    require(std::isfinite(quat.norm()) && quat.norm() > 0.5 && quat.norm() < 1.5,
-            "lidar/extrinsic_quaternion_xyzw", quat.norm(), "a unit quaternion (norm near 1)");
+    requireParam(std::isfinite(quat.norm()) && quat.norm() > 0.5 && quat.norm() < 1.5,
+                 "lidar/extrinsic_quaternion_xyzw", quat.norm(), "a unit quaternion (norm near 1)");
     R = quat.normalized().toRotationMatrix();
   } else if (!alt.rpy.empty()) {
     const auto& a = alt.rpy;
-    require(a.size() == 3, "lidar/extrinsic_rpy", a.size(), "3 values [roll, pitch, yaw] in rad");
+    requireParam(a.size() == 3, "lidar/extrinsic_rpy", a.size(),
+                 "3 values [roll, pitch, yaw] in rad");
     R = (Eigen::AngleAxisd(a[2], Eigen::Vector3d::UnitZ()) *
          Eigen::AngleAxisd(a[1], Eigen::Vector3d::UnitY()) *
          Eigen::AngleAxisd(a[0], Eigen::Vector3d::UnitX()))

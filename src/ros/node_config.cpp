@@ -4,16 +4,14 @@
 #include <sstream>
 
 #include "pointwise_lio/core/config.hpp"
+#include "pointwise_lio/core/param_check.hpp"
 
 namespace pointwise_lio::ros1 {
 namespace {
 
 template <class T>
 void require(bool ok, const char* name, const T& value, const char* expected) {
-  if (ok) return;
-  std::ostringstream msg;
-  msg << "parameter 'node/" << name << "' = " << value << " is invalid: expected " << expected;
-  throw core::ConfigError(msg.str());
+  core::requireParam(ok, std::string("node/") + name, value, expected);
 }
 
 void requireFrame(const char* name, const std::string& frame) {
@@ -46,24 +44,23 @@ void NodeConfig::validate() const {
           "9 values (row-major 3x3 rotation matrix)");
   const Eigen::Matrix3d R = rowMajor(base_imu_rotation);
   const double orthogonality_error = (R * R.transpose() - Eigen::Matrix3d::Identity()).norm();
-  require(R.allFinite() && orthogonality_error < 1e-3 && R.determinant() > 0.0,
-          "base_imu_rotation", orthogonality_error,
-          "a proper rotation matrix (R R^T = I within 1e-3, det = +1)");
+  require(R.allFinite() && orthogonality_error < 1e-3 && R.determinant() > 0.0, "base_imu_rotation",
+          orthogonality_error, "a proper rotation matrix (R R^T = I within 1e-3, det = +1)");
   require(std::isfinite(odometry_max_rate_hz) && odometry_max_rate_hz >= 0.0, "odometry_max_rate",
           odometry_max_rate_hz, "a finite value >= 0 Hz (0: no cap)");
   require(path_max_poses >= 1, "path_max_poses", path_max_poses, "an integer >= 1");
   require(std::isfinite(path_min_spacing_m) && path_min_spacing_m >= 0.0, "path_min_spacing",
           path_min_spacing_m, "a finite value >= 0 m");
-  require(std::isfinite(map_publish_period_s) && map_publish_period_s >= 0.0,
-          "map_publish_period", map_publish_period_s, "a finite value >= 0 s (0: never)");
+  require(std::isfinite(map_publish_period_s) && map_publish_period_s >= 0.0, "map_publish_period",
+          map_publish_period_s, "a finite value >= 0 s (0: never)");
   require(imu_subscriber_queue >= 1, "imu_subscriber_queue", imu_subscriber_queue,
           "an integer >= 1");
   require(lidar_subscriber_queue >= 1, "lidar_subscriber_queue", lidar_subscriber_queue,
           "an integer >= 1");
   require(max_pending_imu >= 10, "max_pending_imu", max_pending_imu, "an integer >= 10");
   require(max_pending_scans >= 1, "max_pending_scans", max_pending_scans, "an integer >= 1");
-  require(std::isfinite(input_timeout_s) && input_timeout_s > 0.0, "input_timeout",
-          input_timeout_s, "a finite value > 0 s");
+  require(std::isfinite(input_timeout_s) && input_timeout_s > 0.0, "input_timeout", input_timeout_s,
+          "a finite value > 0 s");
 }
 
 Eigen::Isometry3d NodeConfig::T_base_imu() const {
