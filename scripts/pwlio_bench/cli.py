@@ -47,6 +47,9 @@ def run_one(root, args, run, recordings):
     fig, series = run_figures(run, folder, meta, output, samples)
     with open(os.path.join(output, "figures.json"), "w", encoding="utf-8") as f:
         json.dump(fig, f, indent=2, default=str)
+    with open(os.path.join(output, "proc_samples.json"), "w", encoding="utf-8") as f:
+        json.dump({"columns": ["wall_s", "vmrss_mb", "cpu_s", "bag_offset"],
+                   "samples": samples}, f)
     return fig, series
 
 

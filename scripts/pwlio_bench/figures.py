@@ -37,13 +37,18 @@ def data_progress(samples, bag_bytes, duration_s):
 
     The bag holds its messages in time order at a near-constant byte rate, so the offset as a
     fraction of the bag size is the fraction of the data replayed. rosbag reads the index at the
-    end of the file when it opens the bag; the backward running minimum removes that excursion
-    (and keeps the progress monotonic). Returns None without samples.
+    end of the file when it opens the bag: samples before the first offset in the first half of
+    the file count as 0. After that the running maximum keeps the progress monotonic through
+    short backward seeks (a single early offset must not hold back the samples before it).
+    Returns None without samples.
     """
     if not samples or not bag_bytes:
         return None
     offset = np.array([s[3] for s in samples], dtype=float)
-    offset = np.minimum.accumulate(offset[::-1])[::-1]
+    low = np.nonzero(offset < 0.5 * bag_bytes)[0]
+    start = int(low[0]) if len(low) else len(offset)
+    offset[:start] = 0.0
+    offset = np.maximum.accumulate(offset)
     return np.clip(offset / bag_bytes, 0.0, 1.0) * duration_s
 
 

@@ -28,8 +28,15 @@ class FiguresTest(unittest.TestCase):
     def test_progress_ignores_the_index_read_at_open(self):
         s = samples_linear(11, 1000, 0.1)
         s[1] = s[1][:3] + (990,)  # rosbag reads the index at the end of the file first
+        s[0] = s[0][:3] + (990,)
         progress = figures.data_progress(s, 1000, 60.0)
-        self.assertAlmostEqual(progress[1], 12.0)  # takes the next sample's offset
+        self.assertEqual(progress[1], 0.0)  # before the first offset in the first half
+        self.assertAlmostEqual(progress[2], 12.0)
+        s[1] = s[1][:3] + (100,)
+        s[5] = s[5][:3] + (50,)  # a backward seek must not hold back the samples before it
+        progress = figures.data_progress(s, 1000, 60.0)
+        self.assertAlmostEqual(progress[4], 24.0)
+        self.assertAlmostEqual(progress[5], 24.0)
         self.assertTrue(np.all(np.diff(progress) >= 0))
 
     def test_cpu_per_scan_is_cpu_over_replayed_scans(self):
