@@ -121,6 +121,7 @@ def run_figures(run, recording, meta, output, samples):
         "saturated_accel": stats["saturated_accel_channels"],
         "init": stats.get("init_status", ""), "warnings": stats.get("warnings", []),
         "scan_period_s": scan_period, "imu_rate_hz": imu_rate,
+        "tum_mb": os.path.getsize(os.path.join(output, "trajectory.tum")) / 1e6,
     }
     series = {"eval": acc.get("_series"), "samples": samples, "progress": progress,
               "cpu_per_scan": cpu_per_scan_series(samples, progress, scan_period)}
