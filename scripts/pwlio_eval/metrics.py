@@ -4,8 +4,9 @@
   takes the pose of the other with the nearest timestamp if within max_time_diff (inclusive);
 - alignment: Umeyama (1991) least-squares SE(3) of the estimate onto the ground truth, no scale;
 - ATE: translation APE after alignment, |p_gt_i - (R p_est_i + t)|;
-- RPE per delta metres of path: pose ids where the ground-truth path accumulated since the last
-  id reaches delta, consecutive id pairs, error = translation of
+- RPE per delta metres of path: pose ids along the estimate's path (evo's default), the first
+  pose and then each pose where the path since the last id reaches delta; consecutive id
+  pairs; error = translation of
   (Q_i^-1 Q_j)^-1 (P_i^-1 P_j) with Q ground truth and P estimate.
 """
 import numpy as np
@@ -59,11 +60,13 @@ def path_length(positions):
 
 
 def rpe_pairs_by_path(positions, delta_m):
-    """Consecutive pose-id pairs ~delta_m of travelled path apart (evo's non-all-pairs mode)."""
-    ids = []
+    """Consecutive pose-id pairs ~delta_m of travelled path apart, as evo (1.38) picks them by
+    default: the first pose is always an id, each next id is where the path travelled since the
+    previous id reaches delta_m."""
+    ids = [0]
     travelled = 0.0
-    steps = np.r_[0.0, np.linalg.norm(np.diff(positions, axis=0), axis=1)]
-    for i, step in enumerate(steps):
+    steps = np.linalg.norm(np.diff(positions, axis=0), axis=1)
+    for i, step in enumerate(steps, start=1):
         travelled += step
         if travelled >= delta_m:
             ids.append(i)
@@ -103,7 +106,8 @@ def evaluate(gt, est, align="se3", max_time_diff=0.01, rpe_delta_m=10.0):
     gt_rot = g.rotations()
     ate = np.linalg.norm(g.positions - est_pos, axis=1)
     rot_err = np.degrees(rotation_angles(gt_rot, est_rot))
-    pairs = rpe_pairs_by_path(g.positions, rpe_delta_m)
+    # evo measures the path along the estimate (its default pairs_from_reference=False).
+    pairs = rpe_pairs_by_path(est_pos, rpe_delta_m)
     rpe = rpe_translation(g.positions, gt_rot, est_pos, est_rot, pairs)
     length = path_length(g.positions)
     drift = float(ate[-1])

@@ -116,7 +116,9 @@ class RpeTest(unittest.TestCase):
     def test_pairs_follow_the_path(self):
         gt = self.straight_line()  # 200 m
         pairs = ev.rpe_pairs_by_path(gt.positions, 10.0)
-        self.assertIn(len(pairs), (18, 19))  # first id after 10 m, then every ~10 m
+        # evo's default: the first pose is an id, then one every ~10 m of path.
+        self.assertEqual(pairs[0][0], 0)
+        self.assertIn(len(pairs), (19, 20))
         for i, j in pairs:
             self.assertAlmostEqual(gt.positions[j, 0] - gt.positions[i, 0], 10.0, delta=0.06)
 
@@ -140,7 +142,7 @@ class RpeTest(unittest.TestCase):
         self.assertGreater(base, 0.03)
 
     def test_short_path_has_no_rpe(self):
-        gt = self.straight_line(n=300)  # 15 m: a single id, no pair
+        gt = self.straight_line(n=150)  # 7.5 m: only the first id, no pair
         self.assertIsNone(ev.evaluate(gt, gt)["rpe_10m_rmse_m"])
 
 
@@ -244,7 +246,9 @@ class FileAndCliTest(unittest.TestCase):
     def test_cli_rpe_delta_and_null_rpe(self):
         out_json = os.path.join(self.dir.name, "short.json")
         short = os.path.join(self.dir.name, "short.tum")
-        ev.write_tum(short, self.gt.subset(np.arange(40)))  # 2 s, about 8 m of path
+        subset = self.gt.subset(np.arange(20))  # 1 s of path, shorter than 10 m
+        self.assertLess(ev.path_length(subset.positions), 10.0)
+        ev.write_tum(short, subset)
         res = self.run_cli("--ground-truth", short, "--estimate", short, "--json", out_json)
         self.assertEqual(res.returncode, 0, res.stderr)
         with open(out_json) as f:
@@ -253,7 +257,9 @@ class FileAndCliTest(unittest.TestCase):
                            "--rpe-delta", "1")
         with open(out_json) as f:
             figures = json.load(f)
-        self.assertGreater(figures["rpe_pairs"], 4)
+        # one pair per metre of path (the remainder after the last id makes no pair)
+        self.assertGreaterEqual(figures["rpe_pairs"], int(ev.path_length(subset.positions)) - 1)
+        self.assertGreaterEqual(figures["rpe_pairs"], 3)
         self.assertLess(figures["rpe_10m_rmse_m"], 1e-9)
 
     def test_cli_fails_clearly(self):
@@ -305,3 +311,27 @@ class EvoCrossCheckTest(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class EvoReferenceTest(unittest.TestCase):
+    """Figures evo 1.38.1 printed for the same files (run once by hand, with evo installed outside
+    the project: `evo_ape tum gt.tum est.tum -a` and `evo_rpe tum gt.tum est.tum -a --delta 10
+    --delta_unit m`), so that a change in our association, alignment or pair selection shows."""
+
+    def test_same_figures_as_evo_printed(self):
+        gt = figure_eight(rate_hz=50.0)
+        rng = np.random.default_rng(7)
+        n = len(gt.stamps)
+        drift = np.c_[np.linspace(0, 0.3, n), np.zeros(n), np.zeros(n)]
+        est = ev.Trajectory(gt.stamps + 0.002,
+                            gt.positions + rng.normal(0, 0.02, gt.positions.shape) + drift,
+                            gt.quats)
+        est = transformed(est, rot_axis([0.0, 0.0, 1.0], 0.4), np.array([3.0, -2.0, 0.5]))
+        with tempfile.TemporaryDirectory() as folder:
+            ev.write_tum(os.path.join(folder, "gt.tum"), gt)
+            ev.write_tum(os.path.join(folder, "est.tum"), est)
+            r = ev.evaluate(ev.read_tum(os.path.join(folder, "gt.tum")),
+                            ev.read_tum(os.path.join(folder, "est.tum")))
+        self.assertAlmostEqual(r["ate_rmse_m"], 0.092933, places=6)
+        self.assertAlmostEqual(r["ate_max_m"], 0.193246, places=6)
+        self.assertAlmostEqual(r["rpe_10m_rmse_m"], 0.047275, places=6)
