@@ -155,7 +155,7 @@ void Initializer::tryInitialize() {
   }
   set(idx::kPos, 1e-3);
   set(idx::kBa, 0.05);
-  set(idx::kGrav, 1e-3);
+  set(idx::kGrav, is_static ? 1e-3 : 0.5);
   set(idx::kOmega, is_static ? 0.05 : 0.5);
   set(idx::kAcc, is_static ? 0.2 : 2.0);
   covariance_ = sigma.cwiseAbs2().asDiagonal();

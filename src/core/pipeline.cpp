@@ -55,8 +55,7 @@ void Pipeline::Impl::insertImu(const ImuSample& sample) {
 
 double Pipeline::Impl::horizon() const {
   // Hold IMU data back until LiDAR data covers the same time, but not longer than the wait.
-  return std::max(std::min(max_lidar_time, max_imu_time),
-                  max_imu_time - config.max_lidar_wait_s);
+  return std::max(std::min(max_lidar_time, max_imu_time), max_imu_time - config.max_lidar_wait_s);
 }
 
 ProcessOutput Pipeline::Impl::run(double horizon_time, bool flushing) {
@@ -82,36 +81,29 @@ ProcessOutput Pipeline::Impl::run(double horizon_time, bool flushing) {
       break;
     }
   }
-  scans.erase(std::remove_if(scans.begin(), scans.end(),
-                             [](const PendingScan& s) { return s.done(); }),
-              scans.end());
+  scans.erase(
+      std::remove_if(scans.begin(), scans.end(), [](const PendingScan& s) { return s.done(); }),
+      scans.end());
   return out;
 }
 
-Pipeline::Pipeline(PipelineConfig config) {
-  config.validate();
-  impl_ = std::make_unique<Impl>(config);
-}
-
-Pipeline::~Pipeline() = default;
-
-void Pipeline::addImu(const ImuSample& sample) {
-  InputCounters& c = impl_->counters;
+void Pipeline::Impl::acceptImu(const ImuSample& sample) {
+  InputCounters& c = counters;
   ++c.imu_received;
   if (!std::isfinite(sample.t) || !sample.gyro_imu.allFinite() || !sample.accel_imu.allFinite()) {
     ++c.imu_dropped_invalid;
     return;
   }
-  if (sample.t < impl_->filter_time) {
+  if (sample.t < filter_time) {
     ++c.imu_dropped_out_of_order;
     return;
   }
-  impl_->insertImu(sample);
+  insertImu(sample);
 }
 
-void Pipeline::addScan(const Scan& scan) {
+void Pipeline::Impl::acceptScan(const Scan& scan) {
   const double cpu_start = threadCpuMs();
-  Impl& impl = *impl_;
+  Impl& impl = *this;
   ++impl.counters.scans_received;
   PreprocessResult pre = preprocessScan(scan, impl.config.lidar);
   impl.counters.points_dropped_invalid += pre.points_invalid;
@@ -129,7 +121,8 @@ void Pipeline::addScan(const Scan& scan) {
   impl.counters.points_dropped_late += r.points_late;
   pending.points.assign(late, pre.points.end());
   r.points_used = pending.points.size();
-  if (pre.points_in > pre.points_invalid) impl.max_lidar_time = std::max(impl.max_lidar_time, r.t_last);
+  if (pre.points_in > pre.points_invalid)
+    impl.max_lidar_time = std::max(impl.max_lidar_time, r.t_last);
   r.cpu_ms = threadCpuMs() - cpu_start;
   if (pending.points.empty()) {
     r.map_size = impl.map.size();
@@ -139,9 +132,34 @@ void Pipeline::addScan(const Scan& scan) {
   }
 }
 
-ProcessOutput Pipeline::process() { return impl_->run(impl_->horizon(), false); }
+Pipeline::Pipeline(PipelineConfig config) {
+  config.validate();
+  impl_ = std::make_unique<Impl>(config);
+}
 
-ProcessOutput Pipeline::flush() { return impl_->run(kInf, true); }
+Pipeline::~Pipeline() = default;
+
+void Pipeline::addImu(const ImuSample& sample) {
+  impl_->record(sample);
+  impl_->acceptImu(sample);
+}
+
+void Pipeline::addScan(const Scan& scan) {
+  impl_->record(scan);
+  impl_->acceptScan(scan);
+}
+
+ProcessOutput Pipeline::process() {
+  ProcessOutput out = impl_->run(impl_->horizon(), false);
+  while (impl_->bootstrap.replay_requested) impl_ = Impl::replayed(*impl_, false);
+  return out;
+}
+
+ProcessOutput Pipeline::flush() {
+  ProcessOutput out = impl_->run(kInf, true);
+  while (impl_->bootstrap.replay_requested) impl_ = Impl::replayed(*impl_, true);
+  return out;
+}
 
 void Pipeline::reset() {
   const PipelineConfig config = impl_->config;

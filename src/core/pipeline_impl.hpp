@@ -35,6 +35,23 @@ struct PendingScan {
   }
 };
 
+/// Moving-start bootstrap: the first scans are mapped with a velocity that is only a guess,
+/// which warps the first map so that later scans cannot observe the velocity. The inputs of
+/// that phase are kept; once a scan has been matched against the first map, the initial
+/// velocity is corrected from the map-vs-IMU-only position difference and all inputs since the
+/// start are fused again from scratch (see docs/ESTIMATOR.md, moving start).
+struct Bootstrap {
+  bool recording = true;  ///< inputs are being kept for a replay
+  bool replay_requested = false;
+  int iterations = 0;                                  ///< replays done so far
+  Eigen::Vector3d v0_world = Eigen::Vector3d::Zero();  ///< initial velocity guess
+  std::vector<ImuSample> imu;  ///< raw inputs since the start, in arrival order
+  std::vector<Scan> scans;
+  PointwiseEkf imu_only;  ///< same start, IMU samples only
+  double imu_only_time = 0.0;
+  double start_time = 0.0;  ///< filter start (s)
+};
+
 struct Pipeline::Impl {
   explicit Impl(const PipelineConfig& cfg);
 
@@ -50,6 +67,16 @@ struct Pipeline::Impl {
   void finishScan(PendingScan& scan, ProcessOutput& out);
   void moveMapWindow();
   Odometry odometry(double t) const;
+  void startFilter();
+  void checkBootstrap(const ScanReport& r);
+  void stopRecording();
+  void record(const ImuSample& sample);
+  void record(const Scan& scan);
+  void followImuOnly(const ImuSample& sample, const Eigen::Vector3d& accel);
+  /// A fresh Impl that has fused the old one's recorded inputs with its corrected v0.
+  static std::unique_ptr<Impl> replayed(const Impl& old, bool flushing);
+  void acceptImu(const ImuSample& sample);
+  void acceptScan(const Scan& scan);
 
   PipelineConfig config;
   ProcessNoise noise;
@@ -63,8 +90,8 @@ struct Pipeline::Impl {
   bool map_window_set = false;
   Box3 map_window;
 
-  std::deque<ImuSample> imu_queue;  ///< sorted by time
-  std::deque<PendingScan> scans;    ///< in arrival order
+  std::deque<ImuSample> imu_queue;         ///< sorted by time
+  std::deque<PendingScan> scans;           ///< in arrival order
   std::vector<ScanReport> finished_early;  ///< scans with no points left to fuse
   double filter_time = -std::numeric_limits<double>::infinity();  ///< last fused time
   double max_imu_time = -std::numeric_limits<double>::infinity();
@@ -75,6 +102,7 @@ struct Pipeline::Impl {
   Odometry latest;
   InputCounters counters;
   std::vector<Neighbor> knn_scratch;
+  Bootstrap bootstrap;
 };
 
 /// Thread CPU time in ms.

@@ -10,14 +10,14 @@ void Pipeline::Impl::processImu(const ImuSample& sample, ProcessOutput& out) {
   if (!initializer.initialized()) {
     filter_time = std::max(filter_time, sample.t);
     if (!initializer.addSample(sample)) return;
-    filter.reset(initializer.state(), initializer.covariance());
-    filter_time = initializer.time();
+    startFilter();
   } else {
     // Propagate to the sample's time, then fuse its unsaturated channels.
     filter.propagate(sample.t - filter_time, noise);
     filter_time = std::max(filter_time, sample.t);
     const Eigen::Vector3d accel = sample.accel_imu * initializer.status().accel_scale;
     const ImuUpdateResult r = filter.updateImu(sample.gyro_imu, accel, imu_model);
+    followImuOnly(sample, accel);
     ++totals.imu_samples;
     totals.saturated_gyro += static_cast<std::size_t>(r.gyro_saturated);
     totals.saturated_accel += static_cast<std::size_t>(r.accel_saturated);
@@ -91,6 +91,7 @@ void Pipeline::Impl::finishScan(PendingScan& scan, ProcessOutput& out) {
   r.saturated_gyro_channels = totals.saturated_gyro - scan.at_start.saturated_gyro;
   r.saturated_accel_channels = totals.saturated_accel - scan.at_start.saturated_accel;
   r.map_size = map.size();
+  checkBootstrap(r);
   scan.map_points.clear();
   scan.map_points.shrink_to_fit();
   r.cpu_ms += threadCpuMs() - cpu_start;

@@ -1,10 +1,11 @@
 // End-to-end Pipeline tests on the synthetic room: accuracy, arrival order, counters, reset.
+#include "pointwise_lio/core/pipeline.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
 #include <algorithm>
 
-#include "pointwise_lio/core/pipeline.hpp"
 #include "pointwise_lio/core/so3.hpp"
 #include "synthetic_world.hpp"
 
@@ -89,7 +90,8 @@ TEST(Pipeline, ArrivalOrderDoesNotMatter) {
   const RunResult ordered = runInOrder(sc, pc);
   // Scans first, IMU shuffled in blocks, then one flush.
   std::vector<ImuSample> imu = test::makeImu(sc);
-  for (std::size_t i = 0; i + 4 < imu.size(); i += 5) std::reverse(imu.begin() + i, imu.begin() + i + 5);
+  for (std::size_t i = 0; i + 4 < imu.size(); i += 5)
+    std::reverse(imu.begin() + i, imu.begin() + i + 5);
   Pipeline pipeline(pc);
   for (const Scan& s : test::makeScans(sc)) pipeline.addScan(s);
   for (const ImuSample& s : imu) pipeline.addImu(s);
@@ -129,11 +131,11 @@ TEST(Pipeline, CountsInvalidAndLateInput) {
   EXPECT_EQ(out.scans[0].points_late, c.points_dropped_late);
 }
 
-// KNOWN FAILURE, disabled so that it stays visible (run with --gtest_also_run_disabled_tests):
-// a start already moving at ~2 m/s initialises (InitStatus says "moving start") but the
-// first scan then builds the map with the IMU-only prediction from v = 0, and the filter
-// does not recover (4.6 m error after 6 s). See docs/ESTIMATOR.md, limitations.
-TEST(Pipeline, DISABLED_MovingStartConverges) {
+// A start already moving at ~2 m/s: the initial velocity is unknown (guess 0) and the tilt of
+// the first pose is only approximate. Before the moving-start bootstrap (replay with the
+// velocity observed by the first map match) and the free gravity state, this ended 4.6 m off;
+// with only the free gravity, 0.07 m in the last 2 s and 0.17 m just after the start.
+TEST(Pipeline, MovingStartConverges) {
   test::SyntheticConfig sc;
   sc.static_s = -2.0;  // already moving at the first sample
   sc.motion_scale = 2.0;
@@ -161,15 +163,19 @@ TEST(Pipeline, DISABLED_MovingStartConverges) {
   const Odometry& first = r.odometry.front();
   const test::Pose gt0 = test::truePose(sc, first.t - sc.t0);
   const Eigen::Matrix3d R_est0 = first.q_world_imu.toRotationMatrix();
-  double late_error = 0.0;
+  double late_error = 0.0, settled_error = 0.0;
   for (const Odometry& o : r.odometry) {
-    if (o.t - sc.t0 < sc.duration_s - 2.0) continue;  // after convergence
+    const double t = o.t - first.t;  // since initialisation
+    if (t < 0.5) continue;           // the bootstrap's odometry is not corrected afterwards
     const test::Pose gt = test::truePose(sc, o.t - sc.t0);
     const Eigen::Vector3d d_gt = gt0.R_world_imu.transpose() * (gt.p_world_imu - gt0.p_world_imu);
     const Eigen::Vector3d d_est = R_est0.transpose() * (o.p_world_imu - first.p_world_imu);
-    late_error = std::max(late_error, (d_gt - d_est).norm());
+    settled_error = std::max(settled_error, (d_gt - d_est).norm());
+    if (o.t - sc.t0 >= sc.duration_s - 2.0)
+      late_error = std::max(late_error, (d_gt - d_est).norm());
   }
-  EXPECT_LT(late_error, 0.15) << "relative position error in the last 2 s";
+  EXPECT_LT(settled_error, 0.05) << "relative position error from 0.5 s after initialisation";
+  EXPECT_LT(late_error, 0.04) << "relative position error in the last 2 s";
 }
 
 TEST(Pipeline, OdometryEveryNPoints) {
