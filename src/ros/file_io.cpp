@@ -8,11 +8,15 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <initializer_list>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace pointwise_lio::ros1 {
 namespace {
+
+constexpr std::size_t kBufferBytes = 64 * 1024;
 
 [[noreturn]] void fail(const std::string& what, const std::string& path) {
   throw std::runtime_error(what + " '" + path + "': " + std::strerror(errno));
@@ -30,18 +34,22 @@ void writeAll(int fd, const char* data, std::size_t size, const std::string& pat
   }
 }
 
-// Writes `content` to `path` atomically.
-void writeAtomic(const std::string& path, const std::string& content) {
-  std::string tmp = path + ".tmp.XXXXXX";
+// Creates "<path>.tmp.XXXXXX" and returns its descriptor; `tmp` receives its name.
+int createTemporary(const std::string& path, std::string& tmp) {
+  tmp = path + ".tmp.XXXXXX";
   const int fd = ::mkstemp(tmp.data());
   if (fd < 0) fail("cannot create a temporary file next to", path);
-  try {
-    writeAll(fd, content.data(), content.size(), tmp);
-    if (::fchmod(fd, 0644) != 0 || ::fsync(fd) != 0) fail("cannot sync", tmp);
-  } catch (...) {
+  return fd;
+}
+
+// Syncs and closes `fd` (the file `tmp`) and renames it over `path`; removes `tmp` on failure.
+void publishTemporary(int fd, const std::string& tmp, const std::string& path) {
+  if (::fchmod(fd, 0644) != 0 || ::fsync(fd) != 0) {
+    const int saved = errno;
     ::close(fd);
     ::unlink(tmp.c_str());
-    throw;
+    errno = saved;
+    fail("cannot sync", tmp);
   }
   if (::close(fd) != 0) {
     ::unlink(tmp.c_str());
@@ -63,22 +71,69 @@ void writeAtomic(const std::string& path, const std::string& content) {
   }
 }
 
+using ByteRange = std::pair<const char*, std::size_t>;
+
+// Writes the byte ranges, one after the other, to `path` atomically.
+void writeAtomicParts(const std::string& path, std::initializer_list<ByteRange> parts) {
+  std::string tmp;
+  const int fd = createTemporary(path, tmp);
+  try {
+    for (const auto& [data, size] : parts) writeAll(fd, data, size, tmp);
+  } catch (...) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw;
+  }
+  publishTemporary(fd, tmp, path);
+}
+
+void writeAtomic(const std::string& path, const std::string& content) {
+  writeAtomicParts(path, {{content.data(), content.size()}});
+}
+
 }  // namespace
 
-std::string tumLine(const core::Odometry& o) {
+TumPose toTumPose(const core::Odometry& o) {
   const Eigen::Quaterniond q = o.q_world_imu.normalized();
+  TumPose pose;
+  pose.t = o.t;
+  pose.x = o.p_world_imu.x();
+  pose.y = o.p_world_imu.y();
+  pose.z = o.p_world_imu.z();
+  pose.qx = q.x();
+  pose.qy = q.y();
+  pose.qz = q.z();
+  pose.qw = q.w();
+  return pose;
+}
+
+std::string tumLine(const TumPose& p) {
   char line[192];
-  std::snprintf(line, sizeof(line), "%.9f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", o.t,
-                o.p_world_imu.x(), o.p_world_imu.y(), o.p_world_imu.z(), q.x(), q.y(), q.z(),
-                q.w());
+  std::snprintf(line, sizeof(line), "%.9f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", p.t, p.x, p.y, p.z,
+                p.qx, p.qy, p.qz, p.qw);
   return line;
 }
 
-void writeTum(const std::string& path, const std::vector<core::Odometry>& odometry) {
+std::string tumLine(const core::Odometry& o) { return tumLine(toTumPose(o)); }
+
+namespace {
+
+template <class Pose>
+void writeTumLines(const std::string& path, const std::vector<Pose>& poses) {
   std::string text;
-  text.reserve(odometry.size() * 96);
-  for (const auto& o : odometry) text += tumLine(o);
+  text.reserve(poses.size() * 96);
+  for (const auto& pose : poses) text += tumLine(pose);
   writeAtomic(path, text);
+}
+
+}  // namespace
+
+void writeTum(const std::string& path, const std::vector<core::Odometry>& odometry) {
+  writeTumLines(path, odometry);
+}
+
+void writeTum(const std::string& path, const std::vector<TumPose>& poses) {
+  writeTumLines(path, poses);
 }
 
 void writePcd(const std::string& path, const std::vector<Eigen::Vector3f>& points) {
@@ -87,16 +142,43 @@ void writePcd(const std::string& path, const std::vector<Eigen::Vector3f>& point
          << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
          << "WIDTH " << points.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n"
          << "POINTS " << points.size() << "\nDATA binary\n";
-  std::string content = header.str();
-  const std::size_t offset = content.size();
-  content.resize(offset + points.size() * 3 * sizeof(float));
-  char* data = content.data() + offset;
-  for (const auto& p : points) {
-    const float xyz[3] = {p.x(), p.y(), p.z()};
-    std::memcpy(data, xyz, sizeof(xyz));
-    data += sizeof(xyz);
-  }
-  writeAtomic(path, content);
+  // The points are written straight from the vector (no second copy of the map in memory).
+  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "Vector3f must be 3 packed floats");
+  const std::string text = header.str();
+  writeAtomicParts(path, {{text.data(), text.size()},
+                          {reinterpret_cast<const char*>(points.data()),
+                           points.size() * sizeof(Eigen::Vector3f)}});
+}
+
+TumStreamWriter::TumStreamWriter(const std::string& path) : path_(path) {
+  fd_ = createTemporary(path, tmp_path_);
+  buffer_.reserve(kBufferBytes);
+}
+
+TumStreamWriter::~TumStreamWriter() {
+  if (fd_ < 0) return;
+  ::close(fd_);
+  ::unlink(tmp_path_.c_str());
+}
+
+void TumStreamWriter::add(const core::Odometry& odometry) {
+  if (fd_ < 0) throw std::runtime_error("TumStreamWriter: '" + path_ + "' already committed");
+  buffer_ += tumLine(odometry);
+  ++lines_;
+  if (buffer_.size() >= kBufferBytes) flushBuffer();
+}
+
+void TumStreamWriter::flushBuffer() {
+  writeAll(fd_, buffer_.data(), buffer_.size(), tmp_path_);
+  buffer_.clear();
+}
+
+void TumStreamWriter::commit() {
+  if (fd_ < 0) throw std::runtime_error("TumStreamWriter: '" + path_ + "' already committed");
+  flushBuffer();
+  const int fd = fd_;
+  fd_ = -1;  // publishTemporary closes it (and removes the temporary file on failure)
+  publishTemporary(fd, tmp_path_, path_);
 }
 
 void writeTextFile(const std::string& path, const std::string& content) {

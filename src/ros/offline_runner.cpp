@@ -13,6 +13,7 @@
 #include <ctime>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <set>
 
 #include "pointwise_lio/core/pipeline.hpp"
@@ -34,8 +35,7 @@ struct OfflineRunner::Impl {
 
   // Run state.
   RunnerStats stats;
-  std::string tum;
-  std::vector<double> scan_cpu_ms;
+  std::unique_ptr<TumStreamWriter> tum;  // DIR/trajectory.tum, streamed while running
   std::set<std::string> seen_warnings;
   std::map<std::string, std::string> bag_topics;  // topic -> datatype
 
@@ -162,10 +162,11 @@ void OfflineRunner::Impl::checkTopics(rosbag::Bag& bag) {
 }
 
 void OfflineRunner::Impl::collect(const core::ProcessOutput& out) {
-  for (const auto& odometry : out.odometry) tum += tumLine(odometry);
+  for (const auto& odometry : out.odometry) tum->add(odometry);
   stats.odometry += out.odometry.size();
   for (const auto& scan : out.scans) {
-    scan_cpu_ms.push_back(scan.cpu_ms);
+    stats.scan_cpu_ms.push_back(scan.cpu_ms);
+    stats.scan_stamps.push_back(scan.stamp);
     stats.points_fused += scan.points_fused;
     stats.saturated_gyro_channels += scan.saturated_gyro_channels;
     stats.saturated_accel_channels += scan.saturated_accel_channels;
@@ -219,24 +220,22 @@ void OfflineRunner::Impl::finish(core::Pipeline& pipeline, double wall_s, double
   stats.wall_seconds = wall_s;
   stats.cpu_seconds = cpu_s;
   stats.real_time_factor = wall_s > 0.0 ? stats.duration_s / wall_s : 0.0;
-  stats.scan_cpu_ms_p50 = percentile(scan_cpu_ms, 0.5);
-  stats.scan_cpu_ms_p95 = percentile(scan_cpu_ms, 0.95);
-  stats.scan_cpu_ms_max = percentile(scan_cpu_ms, 1.0);
-  stats.peak_rss_mb = peakRssMb();
+  stats.scan_cpu_ms_p50 = percentile(stats.scan_cpu_ms, 0.5);
+  stats.scan_cpu_ms_p95 = percentile(stats.scan_cpu_ms, 0.95);
+  stats.scan_cpu_ms_max = percentile(stats.scan_cpu_ms, 1.0);
   stats.map_points = pipeline.mapSize();
   stats.init_status = pipeline.initStatus().message;
   const std::string& dir = options.output_dir;
-  makeDirectories(dir);
-  writeTextFile(dir + "/trajectory.tum", tum);
+  tum->commit();
+  tum.reset();
   writePcd(dir + "/map.pcd", pipeline.mapPoints());
+  stats.peak_rss_mb = peakRssMb();  // after the map copy written to map.pcd
   writeTextFile(dir + "/stats.json", statsToJson(stats));
 }
 
 RunnerStats OfflineRunner::run() {
   Impl& s = *impl_;
   s.stats = RunnerStats{};
-  s.tum.clear();
-  s.scan_cpu_ms.clear();
   rosbag::Bag bag;
   try {
     bag.open(s.options.bag_path, rosbag::bagmode::Read);
@@ -244,6 +243,8 @@ RunnerStats OfflineRunner::run() {
     throw std::runtime_error("cannot open bag '" + s.options.bag_path + "': " + e.what());
   }
   s.checkTopics(bag);
+  makeDirectories(s.options.output_dir);
+  s.tum = std::make_unique<TumStreamWriter>(s.options.output_dir + "/trajectory.tum");
   const auto wall_start = std::chrono::steady_clock::now();
   const double cpu_start = cpuSeconds();
   core::Pipeline pipeline(s.pipeline_config);

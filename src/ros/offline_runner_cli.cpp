@@ -87,6 +87,27 @@ RunnerOptions parseRunnerArgs(int argc, const char* const* argv) {
   return options;
 }
 
+namespace {
+
+// "  \"name\": [v, v, ...]" with printf `format` per value (non-finite values as null).
+void writeSeries(std::ostringstream& out, const char* name, const std::vector<double>& values,
+                 const char* format) {
+  out << "  \"" << name << "\": [";
+  char number_text[48];
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i) out << ", ";
+    if (!std::isfinite(values[i])) {
+      out << "null";
+      continue;
+    }
+    std::snprintf(number_text, sizeof(number_text), format, values[i]);
+    out << number_text;
+  }
+  out << "]";
+}
+
+}  // namespace
+
 std::string statsToJson(const RunnerStats& s) {
   std::ostringstream out;
   out << "{\n"
@@ -115,7 +136,11 @@ std::string statsToJson(const RunnerStats& s) {
   for (std::size_t i = 0; i < s.warnings.size(); ++i) {
     out << (i ? ", " : "") << jsonString(s.warnings[i]);
   }
-  out << "]\n}\n";
+  out << "],\n";
+  writeSeries(out, "scan_cpu_ms", s.scan_cpu_ms, "%.3f");
+  out << ",\n";
+  writeSeries(out, "scan_stamps", s.scan_stamps, "%.9f");
+  out << "\n}\n";
   return out.str();
 }
 

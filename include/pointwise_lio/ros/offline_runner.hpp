@@ -42,7 +42,9 @@ struct RunnerStats {
   double scan_cpu_ms_p50 = 0.0;
   double scan_cpu_ms_p95 = 0.0;
   double scan_cpu_ms_max = 0.0;
-  double peak_rss_mb = 0.0;
+  double peak_rss_mb = 0.0;            ///< VmHWM at the end (after writing map.pcd)
+  std::vector<double> scan_cpu_ms;     ///< per processed scan, in processing order
+  std::vector<double> scan_stamps;     ///< header stamp (s) of each scan in scan_cpu_ms
   std::size_t map_points = 0;
   std::string init_status;             ///< core InitStatus message
   std::string cloud_decision;          ///< how point times were read

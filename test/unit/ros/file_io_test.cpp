@@ -7,6 +7,7 @@
 #include <pcl/point_types.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -95,7 +96,7 @@ TEST(FileIo, AtomicReplaceLeavesNoTemporaryFiles) {
 
 TEST(FileIo, ErrorsNameThePath) {
   try {
-    writeTum("/nonexistent_dir_pwlio/trajectory.tum", {});
+    writeTum("/nonexistent_dir_pwlio/trajectory.tum", std::vector<TumPose>{});
     FAIL() << "expected an exception";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent_dir_pwlio/trajectory.tum"),
@@ -105,6 +106,75 @@ TEST(FileIo, ErrorsNameThePath) {
   writeTextFile(dir + "/file", "x");
   EXPECT_THROW(makeDirectories(dir + "/file"), std::runtime_error);
   EXPECT_NO_THROW(makeDirectories(dir + "/a/b/c"));
+  EXPECT_THROW(TumStreamWriter("/nonexistent_dir_pwlio/trajectory.tum"), std::runtime_error);
+}
+
+std::vector<core::Odometry> randomPoses(std::size_t count) {
+  std::vector<core::Odometry> poses;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (std::size_t i = 0; i < count; ++i) {
+    core::Odometry o;
+    o.t = 1700000000.0 + 0.005 * static_cast<double>(i);
+    o.p_world_imu = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 300.0;
+    o.q_world_imu = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng));  // not normalised
+    poses.push_back(o);
+  }
+  return poses;
+}
+
+std::string readAll(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The streamed file is byte for byte what writeTum writes from the whole vector (over several
+// 64 KiB buffer flushes), and the compact TumPose copy writes the same text too.
+TEST(FileIo, StreamedTumEqualsWriteTum) {
+  const std::vector<core::Odometry> poses = randomPoses(3000);  // ~280 KB of text
+  const std::string dir = tempDir("stream");
+  writeTum(dir + "/reference.tum", poses);
+  std::vector<TumPose> compact;
+  for (const auto& o : poses) compact.push_back(toTumPose(o));
+  writeTum(dir + "/compact.tum", compact);
+  {
+    TumStreamWriter writer(dir + "/streamed.tum");
+    for (const auto& o : poses) writer.add(o);
+    EXPECT_EQ(writer.lines(), poses.size());
+    writer.commit();
+    EXPECT_THROW(writer.add(poses[0]), std::runtime_error);
+  }
+  const std::string reference = readAll(dir + "/reference.tum");
+  EXPECT_EQ(std::count(reference.begin(), reference.end(), '\n'), 3000);
+  EXPECT_GT(reference.size(), 200000u);
+  EXPECT_EQ(readAll(dir + "/streamed.tum"), reference);
+  EXPECT_EQ(readAll(dir + "/compact.tum"), reference);
+  EXPECT_EQ(sizeof(TumPose), 64u);
+  std::vector<std::string> names = listDir(dir);
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"compact.tum", "reference.tum", "streamed.tum"}));
+}
+
+// A run that ends without commit() (an exception, a failed write) keeps the previous complete
+// file and leaves no temporary file behind; while running, only the temporary file grows.
+TEST(FileIo, UncommittedStreamKeepsThePreviousFile) {
+  const std::string dir = tempDir("stream_abort");
+  const std::string path = dir + "/trajectory.tum";
+  writeTextFile(path, "previous\n");
+  const std::vector<core::Odometry> poses = randomPoses(2000);
+  std::string tmp;
+  {
+    TumStreamWriter writer(path);
+    tmp = writer.temporaryPath();
+    for (const auto& o : poses) writer.add(o);
+    EXPECT_EQ(readAll(path), "previous\n");
+    EXPECT_GT(readAll(tmp).size(), 65536u);  // the full buffers already went to disk
+    EXPECT_EQ(tmp.rfind(path + ".tmp.", 0), 0u);
+  }
+  EXPECT_EQ(readAll(path), "previous\n");
+  EXPECT_EQ(listDir(dir), std::vector<std::string>{"trajectory.tum"});
 }
 
 }  // namespace

@@ -3,11 +3,13 @@
 // through the files it writes.
 #include "pointwise_lio/ros/offline_runner.hpp"
 
+#include <dirent.h>
 #include <gtest/gtest.h>
 #include <rosbag/bag.h>
 #include <sensor_msgs/Imu.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -39,6 +41,18 @@ std::string readFile(const std::string& path) {
 std::size_t countLines(const std::string& path) {
   const std::string text = readFile(path);
   return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+// The numbers of the JSON array "name": [a, b, ...] in `json` (empty when absent).
+std::vector<double> jsonArray(const std::string& json, const std::string& name) {
+  std::vector<double> values;
+  const std::size_t key = json.find("\"" + name + "\": [");
+  if (key == std::string::npos) return values;
+  const std::size_t begin = json.find('[', key) + 1;
+  std::istringstream items(json.substr(begin, json.find(']', begin) - begin));
+  std::string item;
+  while (std::getline(items, item, ',')) values.push_back(std::stod(item));
+  return values;
 }
 
 std::string runError(const RunnerOptions& options) {
@@ -145,6 +159,66 @@ TEST(OfflineRunner, RunsASyntheticLivoxBagAndWritesItsOutputs) {
   EXPECT_EQ(readFile(dir + "/map.pcd").rfind("# .PCD v0.7", 0), 0u);
   EXPECT_GT(stats.cpu_seconds, 0.0);
   EXPECT_GT(stats.peak_rss_mb, 1.0);
+  // Per-scan series: one entry per scan, stamps those of the bag, CPU times their percentiles'.
+  ASSERT_EQ(stats.scan_cpu_ms.size(), 10u);
+  ASSERT_EQ(stats.scan_stamps.size(), 10u);
+  for (std::size_t s = 0; s < 10; ++s) {
+    EXPECT_NEAR(stats.scan_stamps[s], 1700000000.0 + 0.02 + 0.1 * s, 1e-6) << s;
+    EXPECT_GT(stats.scan_cpu_ms[s], 0.0);
+    EXPECT_LE(stats.scan_cpu_ms[s], stats.scan_cpu_ms_max);
+  }
+  const std::vector<double> cpu = jsonArray(json, "scan_cpu_ms");
+  const std::vector<double> stamps = jsonArray(json, "scan_stamps");
+  ASSERT_EQ(cpu.size(), 10u) << json;
+  ASSERT_EQ(stamps.size(), 10u) << json;
+  EXPECT_NEAR(stamps[9], 1700000000.92, 1e-6);
+  EXPECT_NEAR(*std::max_element(cpu.begin(), cpu.end()), stats.scan_cpu_ms_max, 1e-3);
+}
+
+// trajectory.tum is streamed while running: its lines are the TUM lines of the run (time
+// increasing, 8 fields), a second run over the same bag writes the same bytes (atomically, no
+// temporary file left), and the series grow by scan, not by pose.
+TEST(OfflineRunner, StreamedTrajectoryIsCompleteAndRepeatable) {
+  const std::string dir = ::testing::TempDir() + "/pwlio_runner_stream";
+  std::size_t points_written = 0;
+  RunnerOptions options;
+  options.bag_path = writeLivoxBag(::testing::TempDir() + "/pwlio_livox2.bag", points_written);
+  options.output_dir = dir;
+  options.quiet = true;
+  options.overrides = {"imu_topic=/livox/imu", "lidar_topic=livox/lidar",
+                       "imu_input/preset=bmi088", "lidar/max_range=200"};
+  const RunnerStats first = OfflineRunner(options).run();
+  const std::string text = readFile(dir + "/trajectory.tum");
+  std::istringstream lines(text);
+  std::string line;
+  double last_t = 0.0;
+  std::size_t n = 0;
+  while (std::getline(lines, line)) {
+    std::istringstream fields(line);
+    double t, x, y, z, qx, qy, qz, qw;
+    ASSERT_TRUE(fields >> t >> x >> y >> z >> qx >> qy >> qz >> qw) << line;
+    EXPECT_GT(t, last_t) << line;
+    EXPECT_NEAR(qx * qx + qy * qy + qz * qz + qw * qw, 1.0, 1e-6);
+    EXPECT_LT(std::abs(x) + std::abs(y) + std::abs(z), 1.0);  // a static recording
+    last_t = t;
+    ++n;
+  }
+  EXPECT_EQ(n, first.odometry);
+  EXPECT_GE(n, 50u);  // 200 Hz poses after the static initialisation (~0.5 s)
+  EXPECT_NEAR(last_t, 1700000000.0 + 0.995, 0.11);
+  const RunnerStats second = OfflineRunner(options).run();
+  EXPECT_EQ(second.odometry, first.odometry);
+  EXPECT_EQ(readFile(dir + "/trajectory.tum"), text);
+  std::size_t files = 0;
+  if (DIR* d = opendir(dir.c_str())) {
+    while (const dirent* e = readdir(d)) {
+      const std::string name = e->d_name;
+      EXPECT_EQ(name.find(".tmp."), std::string::npos) << name;
+      files += name != "." && name != "..";
+    }
+    closedir(d);
+  }
+  EXPECT_EQ(files, 3u);  // trajectory.tum, map.pcd, stats.json
 }
 
 TEST(OfflineRunner, MissingTopicNamesTheTopicsInTheBag) {
