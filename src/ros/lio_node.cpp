@@ -175,8 +175,13 @@ void LioNode::processBatch(InputBatch& batch, bool final_flush) {
     return;
   }
   logInitStatus();
-  if (!final_flush) publishOdometry(output.odometry);
-  else trajectory_.insert(trajectory_.end(), output.odometry.begin(), output.odometry.end());
+  if (!final_flush) {
+    publishOdometry(output.odometry);
+  } else {
+    for (const core::Odometry& estimate : output.odometry) {
+      trajectory_.push_back(toTumPose(estimate));
+    }
+  }
   for (const core::ScanReport& report : output.scans) {
     stats_.update([&](NodeStatsSnapshot& s) {
       ++s.scans_processed;

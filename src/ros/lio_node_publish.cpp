@@ -28,7 +28,7 @@ void LioNode::publishOdometry(const std::vector<core::Odometry>& odometry) {
     }
     if (estimate.t <= last_odometry_published_t_) continue;  // never publish time going back
     last_odometry_published_t_ = estimate.t;
-    trajectory_.push_back(estimate);
+    trajectory_.push_back(toTumPose(estimate));
     const nav_msgs::Odometry msg = toOdometryMsg(estimate, T_base_imu, config_);
     odometry_pub_.publish(msg);
     if (tf_broadcaster_) {

@@ -47,7 +47,7 @@ SaveResult LioNode::saveMap(const std::string& requested_path) {
 
 SaveResult LioNode::saveTrajectory(const std::string& requested_path) {
   const std::string path = resolveOutputPath(requested_path, config_.output_dir, "trajectory.tum");
-  std::vector<core::Odometry> poses;
+  std::vector<TumPose> poses;
   {
     std::lock_guard<std::mutex> lock(pipeline_mutex_);
     if (!path.empty()) poses = trajectory_;

@@ -34,6 +34,7 @@
 #include "pointwise_lio/SaveMap.h"
 #include "pointwise_lio/SaveTrajectory.h"
 #include "pointwise_lio/core/pipeline.hpp"
+#include "pointwise_lio/ros/file_io.hpp"
 #include "pointwise_lio/ros/input_config.hpp"
 #include "pointwise_lio/ros/node_config.hpp"
 
@@ -234,7 +235,9 @@ class LioNode {
   std::thread worker_;
   std::atomic<bool> stop_{false};
   NodeStats stats_;  ///< thread-safe counters for diagnostics
-  std::vector<core::Odometry> trajectory_;  ///< published estimates (pipeline_mutex_)
+  /// Published estimates for save_trajectory, 64 B each (pipeline_mutex_): 46 MB per hour at
+  /// a 200 Hz IMU, proportionally less with node/odometry_max_rate.
+  std::vector<TumPose> trajectory_;
   PathBuilder path_;                        ///< (pipeline_mutex_)
   bool saved_on_shutdown_ = false;
   std::chrono::steady_clock::time_point start_time_ = std::chrono::steady_clock::now();
