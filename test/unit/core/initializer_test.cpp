@@ -1,15 +1,16 @@
 // Initialisation: static alignment and gyro bias on the real EuRoC IMU, accelerometer unit
 // detection on the real x-IMU log, moving start, and clear failure reasons.
+#include "pointwise_lio/core/initializer.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "pointwise_lio/core/initializer.hpp"
 #include "pointwise_lio/core/so3.hpp"
 #include "real_data.hpp"
-#include "test_helpers.hpp"
 #include "synthetic_world.hpp"
+#include "test_helpers.hpp"
 
 namespace pointwise_lio::core {
 namespace {
@@ -56,7 +57,8 @@ TEST(Initializer, StaticInitOnRealEurocImuMatchesGroundTruth) {
       << "estimated " << init.state().bg.transpose() << " truth " << bg_gt.transpose();
   const Eigen::Quaterniond q_gt(gt[0][4], gt[0][5], gt[0][6], gt[0][7]);
   const Eigen::Vector3d up_imu_gt = q_gt.toRotationMatrix().transpose() * Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d up_imu_est = init.state().R_world_imu.transpose() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d up_imu_est =
+      init.state().R_world_imu.transpose() * Eigen::Vector3d::UnitZ();
   const double angle = std::acos(std::clamp(up_imu_gt.dot(up_imu_est), -1.0, 1.0));
   EXPECT_LT(angle, M_PI / 180.0) << "gravity direction error " << angle * 180 / M_PI << " deg";
 }
@@ -113,6 +115,9 @@ TEST(Initializer, MovingStartRefusedOrAcceptedAsConfigured) {
                                  accept.state().R_world_imu.transpose() * Eigen::Vector3d::UnitZ();
   EXPECT_LT(up_err.norm(), 2.0 * std::sqrt(accept.covariance()(0, 0)));
   EXPECT_GT(accept.covariance()(idx::kVel, idx::kVel), 0.5);
+  // Gravity is left free (>= 0.3 m/s^2, a tilt of ~2 deg) so that the filter can align it with
+  // the first map; pinned at 1e-3 the moving start drifted 4.6 m (docs/ESTIMATOR.md).
+  EXPECT_GE(std::sqrt(accept.covariance()(idx::kGrav, idx::kGrav)), 0.3);
 }
 
 TEST(Initializer, DetectAccelUnitBands) {

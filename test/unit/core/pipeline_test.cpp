@@ -135,6 +135,31 @@ TEST(Pipeline, CountsInvalidAndLateInput) {
 // the first pose is only approximate. Before the moving-start bootstrap (replay with the
 // velocity observed by the first map match) and the free gravity state, this ended 4.6 m off;
 // with only the free gravity, 0.07 m in the last 2 s and 0.17 m just after the start.
+struct MovingStartErrors {
+  double settled = 0.0;  ///< max relative position error from 0.5 s after initialisation (m)
+  double late = 0.0;     ///< same over the last 2 s (m)
+};
+
+MovingStartErrors runMovingStart(const test::SyntheticConfig& sc) {
+  const RunResult r = runInOrder(sc, testConfig());
+  MovingStartErrors e;
+  if (r.odometry.size() < 500u) return {1e9, 1e9};
+  // The world frame is the gravity-aligned first pose: compare motion relative to it.
+  const Odometry& first = r.odometry.front();
+  const test::Pose gt0 = test::truePose(sc, first.t - sc.t0);
+  const Eigen::Matrix3d R_est0 = first.q_world_imu.toRotationMatrix();
+  for (const Odometry& o : r.odometry) {
+    if (o.t - first.t < 0.5) continue;  // the bootstrap's odometry is not corrected afterwards
+    const test::Pose gt = test::truePose(sc, o.t - sc.t0);
+    const Eigen::Vector3d d_gt = gt0.R_world_imu.transpose() * (gt.p_world_imu - gt0.p_world_imu);
+    const Eigen::Vector3d d_est = R_est0.transpose() * (o.p_world_imu - first.p_world_imu);
+    const double err = (d_gt - d_est).norm();
+    e.settled = std::max(e.settled, err);
+    if (o.t - sc.t0 >= sc.duration_s - 2.0) e.late = std::max(e.late, err);
+  }
+  return e;
+}
+
 TEST(Pipeline, MovingStartConverges) {
   test::SyntheticConfig sc;
   sc.static_s = -2.0;  // already moving at the first sample
@@ -142,40 +167,36 @@ TEST(Pipeline, MovingStartConverges) {
   sc.duration_s = 6.0;
   sc.gyro_noise = 0.005;
   sc.accel_noise = 0.05;
-  const PipelineConfig pc = testConfig();
-  const std::vector<ImuSample> imu = test::makeImu(sc);
-  const std::vector<Scan> scans = test::makeScans(sc);
-  Pipeline pipeline(pc);
-  RunResult r;
-  std::size_t next_scan = 0;
-  for (const ImuSample& s : imu) {
-    pipeline.addImu(s);
-    while (next_scan < scans.size() && scans[next_scan].stamp + sc.scan_period_s <= s.t) {
-      pipeline.addScan(scans[next_scan++]);
-    }
-    append(pipeline.process(), r);
-  }
-  append(pipeline.flush(), r);
+  Pipeline pipeline(testConfig());
+  for (const ImuSample& s : test::makeImu(sc)) pipeline.addImu(s);
+  pipeline.flush();
   ASSERT_EQ(pipeline.initStatus().state, InitState::kInitialized);
   EXPECT_FALSE(pipeline.initStatus().static_start);
-  ASSERT_GT(r.odometry.size(), 500u);
-  // The world frame is the gravity-aligned first pose: compare motion relative to it.
-  const Odometry& first = r.odometry.front();
-  const test::Pose gt0 = test::truePose(sc, first.t - sc.t0);
-  const Eigen::Matrix3d R_est0 = first.q_world_imu.toRotationMatrix();
-  double late_error = 0.0, settled_error = 0.0;
-  for (const Odometry& o : r.odometry) {
-    const double t = o.t - first.t;  // since initialisation
-    if (t < 0.5) continue;           // the bootstrap's odometry is not corrected afterwards
-    const test::Pose gt = test::truePose(sc, o.t - sc.t0);
-    const Eigen::Vector3d d_gt = gt0.R_world_imu.transpose() * (gt.p_world_imu - gt0.p_world_imu);
-    const Eigen::Vector3d d_est = R_est0.transpose() * (o.p_world_imu - first.p_world_imu);
-    settled_error = std::max(settled_error, (d_gt - d_est).norm());
-    if (o.t - sc.t0 >= sc.duration_s - 2.0)
-      late_error = std::max(late_error, (d_gt - d_est).norm());
+  const MovingStartErrors e = runMovingStart(sc);
+  EXPECT_LT(e.settled, 0.05) << "relative position error from 0.5 s after initialisation";
+  EXPECT_LT(e.late, 0.04) << "relative position error in the last 2 s";
+}
+
+// Faster (scale 3: tilt error of the start ~0.3 rad) and other noise seeds. Not covered: a
+// slow moving start (scale 1) whose gyro std (0.029 rad/s) passes as static; it then starts
+// with v = 0 (std 0.01 m/s) and gravity pinned and ends ~0.7 m off (docs/ESTIMATOR.md).
+TEST(Pipeline, MovingStartConvergesFasterAndWithOtherSeeds) {
+  for (const double scale : {3.0}) {
+    for (const unsigned seed : {3u, 11u}) {
+      test::SyntheticConfig sc;
+      sc.static_s = -2.0;
+      sc.motion_scale = scale;
+      sc.duration_s = 6.0;
+      sc.gyro_noise = 0.005;
+      sc.accel_noise = 0.05;
+      sc.seed = seed;
+      const MovingStartErrors e = runMovingStart(sc);
+      printf("moving start scale %.1f seed %u: settled %.4f m, last 2 s %.4f m\n", scale, seed,
+             e.settled, e.late);
+      EXPECT_LT(e.settled, 0.1) << "scale " << scale << " seed " << seed;
+      EXPECT_LT(e.late, 0.08) << "scale " << scale << " seed " << seed;
+    }
   }
-  EXPECT_LT(settled_error, 0.05) << "relative position error from 0.5 s after initialisation";
-  EXPECT_LT(late_error, 0.04) << "relative position error in the last 2 s";
 }
 
 TEST(Pipeline, OdometryEveryNPoints) {
