@@ -59,7 +59,9 @@ def main():
     skipped = [(k, v) for k, v in sorted(outcomes.items()) if v[0] == "skipped"]
     passed = sum(1 for v in outcomes.values() if v[0] == "passed")
     for key, (_, detail, source) in skipped:
-        print("SKIPPED %s (%s): %s" % (key, source, detail.splitlines()[0] if detail else ""))
+        # gtest puts "file:line" first and the GTEST_SKIP() message after it: show the message.
+        lines = [line.strip() for line in detail.splitlines() if line.strip()]
+        print("SKIPPED %s (%s): %s" % (key, source, " ".join(lines[-2:]) if lines else ""))
     for key, (_, detail, source) in failed:
         print("FAILED  %s (%s)\n        %s" % (key, source, detail.replace("\n", "\n        ")))
     if not outcomes:
