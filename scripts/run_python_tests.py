@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Runs the Python unittest files in a folder and writes their results as JUnit XML."""
+"""Runs the Python unittest files (test_*.py) in one or more folders and writes their results as
+JUnit XML:  run_python_tests.py OUT.xml FOLDER [FOLDER ...]"""
 import sys
 import unittest
 import xml.etree.ElementTree as ET
@@ -28,8 +29,11 @@ class XmlResult(unittest.TextTestResult):
 
 
 def main():
-    folder, out_path = sys.argv[1], sys.argv[2]
-    suite = unittest.defaultTestLoader.discover(folder, pattern="test_*.py", top_level_dir=folder)
+    out_path, folders = sys.argv[1], sys.argv[2:]
+    suite = unittest.TestSuite()
+    for folder in folders:
+        suite.addTests(unittest.defaultTestLoader.discover(folder, pattern="test_*.py",
+                                                           top_level_dir=folder))
     runner = unittest.TextTestRunner(resultclass=XmlResult, verbosity=1)
     result = runner.run(suite)
     root = ET.Element("testsuite", name="python")

@@ -68,21 +68,19 @@ def long_text(long_results, recordings):
                     rss.get("mark_s", 0.0), rss.get("end_mb", 0.0), rss.get("growth_mb", 0.0),
                     rss.get("sampled_peak_mb", 0.0), f["peak_rss_mb"],
                     _f(f["ate_rmse_m"], "{:.3f}"), f["path_m"] or 0.0, f["cpu_s_per_s"])
-            + tum_note(f, rss)
-            + " The simulator keeps the whole recording in memory before it writes the bag "
-            "(docs/SIMULATOR.md), so its peak memory grows with the duration; that, not the "
-            "odometry, bounds the length generated on this machine.")
+            + tum_note(f)
+            + " The generation figures are those recorded when the cached recording was made "
+            "(.build/bench_cache; delete it to measure the current simulator, which writes "
+            "scans into the bag as it makes them).")
 
 
-def tum_note(f, rss):
-    """How much of the RSS growth the runner's in-memory trajectory text explains."""
+def tum_note(f):
+    """The trajectory file: run_bag streams it to disk, so it adds nothing to the RSS."""
     tum_mb = f.get("tum_mb")
-    if not tum_mb or not rss:
+    if not tum_mb:
         return ""
-    share = tum_mb * (f["data_s"] - rss["mark_s"]) / f["data_s"]
-    return (" trajectory.tum is {:.1f} MB; the runner keeps its text in memory until the end of "
-            "the run, which accounts for ~{:.1f} MB of the growth after {:.0f} s (the rest is the "
-            "map and allocator noise).".format(tum_mb, share, rss["mark_s"]))
+    return (" trajectory.tum ({:.1f} MB) is streamed to disk as the run goes, so it does not "
+            "add to the RSS.".format(tum_mb))
 
 
 def _f(value, fmt="{:.0f}"):
