@@ -258,12 +258,5 @@ TEST_F(BadInput, LivoxCustomMsgIsRead) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "bad_input_test");
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  const int result = RUN_ALL_TESTS();
-  spinner.stop();
-  ros::shutdown();
-  return result;
+  return pointwise_lio::test::runRosTests(argc, argv, "bad_input_test", 2);
 }

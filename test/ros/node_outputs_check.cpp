@@ -192,12 +192,5 @@ TEST_F(NodeOutputs, OdometryTfMapAndServices) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "node_outputs_test");
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  const int result = RUN_ALL_TESTS();
-  spinner.stop();
-  ros::shutdown();
-  return result;
+  return pointwise_lio::test::runRosTests(argc, argv, "node_outputs_test", 2);
 }

@@ -70,12 +70,5 @@ TEST(ShutdownSave, SigtermWritesMapAndTrajectory) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "shutdown_save_test");
-  ros::AsyncSpinner spinner(1);
-  spinner.start();
-  const int result = RUN_ALL_TESTS();
-  spinner.stop();
-  ros::shutdown();
-  return result;
+  return pointwise_lio::test::runRosTests(argc, argv, "shutdown_save_test", 1);
 }

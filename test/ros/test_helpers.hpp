@@ -2,6 +2,7 @@
 // write (PCD header + payload size, TUM lines).
 #pragma once
 
+#include <gtest/gtest.h>
 #include <ros/ros.h>
 
 #include <cmath>
@@ -99,6 +100,19 @@ inline std::string makeTempDir(const std::string& stem) {
   buffer.push_back('\0');
   const char* dir = mkdtemp(buffer.data());
   return dir ? std::string(dir) : std::string("/tmp");
+}
+
+/// The main() of every rostest checker: gtest and ROS initialised, callbacks served by an
+/// AsyncSpinner of `threads` while the tests run, ROS shut down after them.
+inline int runRosTests(int argc, char** argv, const char* node_name, int threads) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, node_name);
+  ros::AsyncSpinner spinner(threads);
+  spinner.start();
+  const int result = RUN_ALL_TESTS();
+  spinner.stop();
+  ros::shutdown();
+  return result;
 }
 
 }  // namespace pointwise_lio::test
