@@ -8,7 +8,6 @@
 
 #include "cloud_fields.hpp"
 #include "cloud_time.hpp"
-#include "livox_parser.hpp"
 
 namespace pointwise_lio::ros1 {
 namespace {

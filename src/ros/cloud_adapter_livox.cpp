@@ -5,16 +5,16 @@
 #include <algorithm>
 #include <cmath>
 
-#include "livox_parser.hpp"
 #include "pointwise_lio/ros/cloud_adapter.hpp"
+#include "pointwise_lio/ros/livox_custom_msg.hpp"
 
 namespace pointwise_lio::ros1 {
 
 CloudResult CloudAdapter::convertLivox(const std::uint8_t* data, std::size_t size,
                                        const std::string& datatype, double stamp_override_s) {
   CloudResult result;
-  detail::LivoxScan livox;
-  result.error = detail::parseLivoxCustomMsg(data, size, livox);
+  livox2::CustomMsg livox;  // both drivers share the layout
+  result.error = parseCustomMsg(data, size, livox);
   if (!result.error.empty()) return result;
   result.points_in = livox.points.size();
   if (livox.points.empty()) {
@@ -26,21 +26,21 @@ CloudResult CloudAdapter::convertLivox(const std::uint8_t* data, std::size_t siz
                               " differs from its " + std::to_string(livox.points.size()) +
                               " points");
   }
-  const double header_s = livox.header_stamp_s;
+  const double header_s = livox.header.stamp.toSec();
   const double stamp = std::isfinite(stamp_override_s) ? stamp_override_s : header_s;
   result.scan.stamp = stamp;
   // Point time = timebase + offset_time; a driver leaving timebase 0 gets the header stamp.
   // With a stamp override (arrival time) and cloud/stamp: end, the last point gets the stamp.
-  double base = (livox.timebase_ns > 0 ? 1e-9 * livox.timebase_ns : header_s) +
+  double base = (livox.timebase > 0 ? 1e-9 * livox.timebase : header_s) +
                 (stamp - header_s);
   if (std::isfinite(stamp_override_s) && config_.stamp == "end") {
     std::uint32_t last = 0;
     for (const auto& p : livox.points) last = std::max(last, p.offset_time);
     base = stamp - 1e-9 * last;
   }
-  if (livox.timebase_ns > 0 && std::abs(1e-9 * livox.timebase_ns - header_s) > 1.0) {
+  if (livox.timebase > 0 && std::abs(1e-9 * livox.timebase - header_s) > 1.0) {
     result.warnings.push_back("Livox timebase is " +
-                              std::to_string(1e-9 * livox.timebase_ns - header_s) +
+                              std::to_string(1e-9 * livox.timebase - header_s) +
                               " s away from the header stamp");
   }
   result.scan.points.reserve(livox.points.size());

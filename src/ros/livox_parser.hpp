@@ -1,19 +1,19 @@
-// Internal: bounds-checked parsing of serialized livox_ros_driver(2)/CustomMsg bytes (both
-// drivers share the layout documented in include/pointwise_lio/ros/livox_custom_msg.hpp).
+// Compatibility shim for test/fuzz/fuzz_livox.cpp (owned by "sanitize"): the Livox CustomMsg
+// parser is now parseCustomMsg() in include/pointwise_lio/ros/livox_custom_msg.hpp, the same
+// Serializer the simulator writes with. Remove this file once the harness calls parseCustomMsg().
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "pointwise_lio/ros/livox_custom_msg.hpp"
 
 namespace pointwise_lio::ros1::detail {
 
-struct LivoxPoint {
-  std::uint32_t offset_time = 0;  ///< ns after timebase
-  float x = 0.0f, y = 0.0f, z = 0.0f;
-  std::uint8_t reflectivity = 0, tag = 0, line = 0;
-};
+using LivoxPoint = livox2::CustomPoint;
 
 struct LivoxScan {
   double header_stamp_s = 0.0;
@@ -23,7 +23,19 @@ struct LivoxScan {
   std::vector<LivoxPoint> points;
 };
 
-/// Returns "" or what is wrong with the bytes (truncated, trailing data, absurd counts).
-std::string parseLivoxCustomMsg(const std::uint8_t* data, std::size_t size, LivoxScan& out);
+/// parseCustomMsg() into the old struct.
+inline std::string parseLivoxCustomMsg(const std::uint8_t* data, std::size_t size,
+                                       LivoxScan& out) {
+  livox2::CustomMsg msg;
+  const std::string error = parseCustomMsg(data, size, msg);
+  out = LivoxScan{};
+  if (!error.empty()) return error;
+  out.header_stamp_s = msg.header.stamp.toSec();
+  out.frame_id = std::move(msg.header.frame_id);
+  out.timebase_ns = msg.timebase;
+  out.point_num = msg.point_num;
+  out.points = std::move(msg.points);
+  return "";
+}
 
 }  // namespace pointwise_lio::ros1::detail

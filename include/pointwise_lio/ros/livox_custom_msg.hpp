@@ -9,11 +9,14 @@
 // sum: genmsg hashes nested types by their own MD5, not by their package name), so rosbag can
 // write them and a topic_tools::ShapeShifter can instantiate them by datatype.
 //
+// The Serializer below is the one definition of the wire layout: the simulator's bag writer
+// writes with it, and parseCustomMsg() (bounds-checked, for the node's and the runner's untrusted
+// bytes) reads with it.
+//
 // Usage:
 //   pointwise_lio::ros1::livox2::CustomMsg msg;      // "livox_ros_driver2/CustomMsg"
 //   bag.write("/livox/lidar", stamp, msg);
-//   if (shape_shifter.getDataType() == ros::message_traits::datatype<livox1::CustomMsg>())
-//     auto m = shape_shifter.instantiate<livox1::CustomMsg>();
+//   std::string error = pointwise_lio::ros1::parseCustomMsg(bytes, size, msg);  // "" when ok
 #pragma once
 
 #include <ros/message_traits.h>
@@ -23,6 +26,8 @@
 #include <boost/array.hpp>
 #include <boost/shared_ptr.hpp>
 #include <cstdint>
+#include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -204,3 +209,71 @@ struct Serializer<pointwise_lio::ros1::LivoxCustomMsg<P>> {
 
 }  // namespace serialization
 }  // namespace ros
+
+namespace pointwise_lio::ros1 {
+namespace livox_detail {
+
+constexpr std::uint32_t kCustomPointBytes = 19;  ///< serialized size of one CustomPoint
+
+/// The input stream parseCustomMsg() reads with. ros::serialization resizes a vector to the
+/// count it reads before reading the elements, so a corrupt count would allocate up to 4e9
+/// points; this stream refuses a count the remaining bytes cannot hold, and a frame_id longer
+/// than the data, with a message naming the field. Everything else is read by the Serializer.
+struct BoundedIStream : ros::serialization::IStream {
+  BoundedIStream(const std::uint8_t* data, std::uint32_t size)
+      : IStream(const_cast<std::uint8_t*>(data), size) {}  // read only
+  template <class T>
+  void next(T& value) {
+    IStream::next(value);
+  }
+  void next(std_msgs::Header& header) {
+    IStream::next(header.seq);
+    IStream::next(header.stamp);
+    std::uint32_t length = 0;
+    IStream::next(length);
+    if (length > getLength()) {
+      throw std::length_error("Livox CustomMsg frame_id length " + std::to_string(length) +
+                              " exceeds the data (" + std::to_string(getLength()) + " B left)");
+    }
+    header.frame_id.assign(reinterpret_cast<const char*>(advance(length)), length);
+  }
+  template <class P>
+  void next(std::vector<LivoxCustomPoint<P>>& points) {
+    std::uint32_t count = 0;
+    IStream::next(count);
+    if (getLength() / kCustomPointBytes < count) {
+      throw std::length_error("Livox CustomMsg declares " + std::to_string(count) +
+                              " points but holds only " +
+                              std::to_string(getLength() / kCustomPointBytes));
+    }
+    points.resize(count);
+    for (auto& point : points) IStream::next(point);
+  }
+};
+
+}  // namespace livox_detail
+
+/// Reads serialized CustomMsg bytes (either driver: same layout) into `msg`. Returns "" or what
+/// is wrong: truncated, a count or frame_id length the data cannot hold, trailing bytes. Never
+/// throws and never allocates more than the data can fill.
+template <class P>
+std::string parseCustomMsg(const std::uint8_t* data, std::size_t size, LivoxCustomMsg<P>& msg) {
+  msg = LivoxCustomMsg<P>();
+  if (data == nullptr && size > 0) return "Livox CustomMsg: no data";
+  if (size > std::numeric_limits<std::uint32_t>::max()) return "Livox CustomMsg over 4 GiB";
+  livox_detail::BoundedIStream stream(data, static_cast<std::uint32_t>(size));
+  try {
+    ros::serialization::deserialize(stream, msg);
+  } catch (const ros::serialization::StreamOverrunException&) {
+    return "Livox CustomMsg truncated (" + std::to_string(size) + " B)";
+  } catch (const std::exception& error) {
+    return error.what();
+  }
+  if (stream.getLength() != 0) {
+    return "Livox CustomMsg has " + std::to_string(stream.getLength()) +
+           " trailing bytes: not the CustomMsg layout";
+  }
+  return "";
+}
+
+}  // namespace pointwise_lio::ros1
