@@ -8,16 +8,90 @@
 namespace pointwise_lio::core {
 namespace {
 
+// floor(x) as an integer for |x| < 2^63, without the libm call's large-value handling.
+std::int64_t floorToInt(float x) {
+  const auto i = static_cast<std::int64_t>(x);  // truncates toward zero
+  return i - static_cast<std::int64_t>(x < static_cast<float>(i));
+}
+
+// 21 bits per axis (+-1e6 voxels) packed into one key; centre_out is the voxel's centre.
 std::uint64_t voxelKey(const Eigen::Vector3f& p, float inv_voxel, Eigen::Vector3f& centre_out,
                        float voxel) {
-  const Eigen::Vector3f cell = (p * inv_voxel).array().floor();
-  centre_out = (cell.array() + 0.5f) * voxel;
-  // 21 bits per axis (+-1e6 voxels) packed into one key.
-  const auto pack = [](float c) {
-    return static_cast<std::uint64_t>(static_cast<std::int64_t>(c) + (1 << 20)) & 0x1FFFFF;
-  };
-  return pack(cell.x()) | (pack(cell.y()) << 21) | (pack(cell.z()) << 42);
+  const Eigen::Vector3f scaled = p * inv_voxel;
+  std::uint64_t key = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    const std::int64_t cell = floorToInt(scaled[axis]);
+    centre_out[axis] = (static_cast<float>(cell) + 0.5f) * voxel;
+    key |= (static_cast<std::uint64_t>(cell + (1 << 20)) & 0x1FFFFF) << (21 * axis);
+  }
+  return key;
 }
+
+// Open-addressing hash table (linear probing, load <= 0.7, Fibonacci hashing): voxel key ->
+// the index and squared centre distance of the best point so far. Sized for an expected number
+// of voxels and doubled when it fills, so a scan's table stays small enough for the cache.
+class VoxelTable {
+ public:
+  struct Entry {
+    std::uint64_t key;
+    std::uint32_t index;
+    float squared_distance;
+  };
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+
+  explicit VoxelTable(std::size_t expected_voxels) {
+    std::size_t capacity = 64;
+    while (7 * capacity < 10 * expected_voxels) capacity *= 2;
+    resize(capacity);
+  }
+  VoxelTable(const VoxelTable&) = delete;  // last_ points into the table or at none_
+  VoxelTable& operator=(const VoxelTable&) = delete;
+
+  /// Keeps point `index` for voxel `key` if the voxel is new or `d2` beats its best so far
+  /// (the earlier point wins a tie). Branch-free apart from the probe: which point is nearer
+  /// the centre is a coin toss the branch predictor cannot learn.
+  void offer(std::uint64_t key, std::uint32_t index, float d2) {
+    if (10 * used_ >= 7 * entries_.size()) grow();
+    // Consecutive points of a scan often share a voxel: skip the probe then.
+    Entry* e = last_->key == key ? last_ : find(key);
+    used_ += e->key == kEmpty;
+    e->key = key;
+    const bool better = d2 < e->squared_distance;  // an empty entry holds +inf
+    e->index = better ? index : e->index;
+    e->squared_distance = better ? d2 : e->squared_distance;
+    last_ = e;
+  }
+
+  const std::vector<Entry>& entries() const { return entries_; }
+  std::size_t size() const { return used_; }  ///< occupied voxels
+
+ private:
+  Entry* find(std::uint64_t key) {
+    std::size_t slot = (key * 0x9E3779B97F4A7C15ull) >> shift_;
+    while (entries_[slot].key != kEmpty && entries_[slot].key != key) slot = (slot + 1) & mask_;
+    return &entries_[slot];
+  }
+  void resize(std::size_t capacity) {
+    entries_.assign(capacity, Entry{kEmpty, 0, std::numeric_limits<float>::infinity()});
+    last_ = &none_;
+    mask_ = capacity - 1;
+    shift_ = 64;
+    for (std::size_t c = capacity; c > 1; c /= 2) --shift_;
+  }
+  void grow() {
+    std::vector<Entry> old;
+    old.swap(entries_);
+    resize(2 * old.size());
+    for (const Entry& e : old)
+      if (e.key != kEmpty) *find(e.key) = e;
+  }
+
+  std::vector<Entry> entries_;
+  Entry none_{kEmpty, 0, 0.0f};  ///< matches no key
+  Entry* last_ = &none_;         ///< entry of the previous offer
+  std::size_t mask_ = 0, used_ = 0;
+  int shift_ = 64;
+};
 
 }  // namespace
 
@@ -25,37 +99,19 @@ std::vector<TimedPoint> voxelDownsample(const std::vector<TimedPoint>& points, d
   if (voxel_m <= 0.0 || points.empty()) return points;
   const float voxel = static_cast<float>(voxel_m);
   const float inv_voxel = 1.0f / voxel;
-  // Open-addressing hash table (linear probing, load <= 0.5): voxel key -> best point so far.
-  std::size_t capacity = 64;
-  while (capacity < 2 * points.size()) capacity *= 2;
-  const std::size_t mask = capacity - 1;
-  constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
-  struct Slot {
-    std::uint64_t key;
-    std::uint32_t index;
-    float squared_distance;
-  };
-  std::vector<Slot> table(capacity, Slot{kEmpty, 0, 0.0f});
+  // A LiDAR scan has a few points per voxel at typical sizes; the table doubles if not.
+  VoxelTable table(points.size() / 4);
   Eigen::Vector3f centre;
   for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].p_lidar.allFinite()) continue;
     const std::uint64_t key = voxelKey(points[i].p_lidar, inv_voxel, centre, voxel);
-    const float d2 = (points[i].p_lidar - centre).squaredNorm();
-    std::size_t slot = (key * 0x9E3779B97F4A7C15ull) >> 20 & mask;
-    while (table[slot].key != kEmpty && table[slot].key != key) slot = (slot + 1) & mask;
-    Slot& entry = table[slot];
-    if (entry.key == kEmpty) {
-      entry = Slot{key, static_cast<std::uint32_t>(i), d2};
-    } else if (d2 < entry.squared_distance) {
-      entry.index = static_cast<std::uint32_t>(i);
-      entry.squared_distance = d2;
-    }
+    table.offer(key, static_cast<std::uint32_t>(i), (points[i].p_lidar - centre).squaredNorm());
   }
   std::vector<char> keep(points.size(), 0);
-  for (const Slot& entry : table) {
-    if (entry.key != kEmpty) keep[entry.index] = 1;
-  }
+  for (const VoxelTable::Entry& e : table.entries())
+    if (e.key != VoxelTable::kEmpty) keep[e.index] = 1;
   std::vector<TimedPoint> out;
-  out.reserve(points.size() / 2);
+  out.reserve(table.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (keep[i]) out.push_back(points[i]);
   }
@@ -105,8 +161,10 @@ PreprocessResult preprocessScan(const Scan& scan, const LidarConfig& config) {
   result.t_last = std::isfinite(t_last) ? t_last : result.t_first;
   result.points = evenSubset(voxelDownsample(valid, config.downsample_voxel_m),
                              static_cast<std::size_t>(config.max_points_per_scan));
-  std::stable_sort(result.points.begin(), result.points.end(),
-                   [](const TimedPoint& a, const TimedPoint& b) { return a.t < b.t; });
+  // Scans usually arrive in time order already: check in O(n) before sorting.
+  const auto by_time = [](const TimedPoint& a, const TimedPoint& b) { return a.t < b.t; };
+  if (!std::is_sorted(result.points.begin(), result.points.end(), by_time))
+    std::stable_sort(result.points.begin(), result.points.end(), by_time);
   return result;
 }
 
