@@ -48,7 +48,7 @@ def run_one(root, args, run, recordings):
     with open(os.path.join(output, "figures.json"), "w", encoding="utf-8") as f:
         json.dump(fig, f, indent=2, default=str)
     with open(os.path.join(output, "proc_samples.json"), "w", encoding="utf-8") as f:
-        json.dump({"columns": ["wall_s", "vmrss_mb", "cpu_s", "bag_offset"],
+        json.dump({"columns": ["wall_s", "vmrss_mb", "cpu_s", "bag_offset", "vmhwm_mb"],
                    "samples": samples}, f)
     return fig, series
 

@@ -76,6 +76,16 @@ def rss_growth(samples, progress, duration_s):
             "growth_mb": float(rss[-1] - rss[early_idx]), "sampled_peak_mb": float(rss.max())}
 
 
+def sampled_peak_mb(samples):
+    """run_bag's own peak RSS: VmHWM at the last sample (monotonic; misses at most the last
+    0.5 s, i.e. writing map.pcd and stats.json). Older samples without VmHWM: the VmRSS max."""
+    if not samples:
+        return None
+    if len(samples[-1]) > 4:
+        return float(max(s[4] for s in samples))
+    return float(max(s[1] for s in samples))
+
+
 def latency(stats, meta, scan_period_s, imu_rate_hz):
     """Point-timestamp -> odometry latency in the offline runner, derived, not timed.
 
@@ -115,8 +125,9 @@ def run_figures(run, recording, meta, output, samples):
         "fused_per_cpu_s": stats["points_fused"] / max(stats["cpu_seconds"], 1e-9),
         "rtf_cpu": duration / max(stats["cpu_seconds"], 1e-9),
         "rtf_wall": stats["real_time_factor"],
-        "peak_rss_mb": stats["peak_rss_mb"], "rss": rss_growth(samples, progress, duration),
-        "odom_hz": odometry_rate(est), "latency": latency(stats, meta, scan_period, imu_rate),
+        "peak_rss_mb": sampled_peak_mb(samples), "runner_peak_rss_mb": stats["peak_rss_mb"],
+        "rss": rss_growth(samples, progress, duration),
+        "map_points": stats.get("map_points"), "odom_hz": odometry_rate(est), "latency": latency(stats, meta, scan_period, imu_rate),
         "saturated_gyro": stats["saturated_gyro_channels"],
         "saturated_accel": stats["saturated_accel_channels"],
         "init": stats.get("init_status", ""), "warnings": stats.get("warnings", []),

@@ -52,7 +52,7 @@ def limits_text(results, profile):
 
 
 def long_text(long_results, recordings):
-    """The long run's memory figures, or how to run it."""
+    """The long run's memory and map figures, or how to run it."""
     if not long_results:
         return ("Not run in this invocation: `scripts/benchmark --long [--long-duration S]` "
                 "generates the long recording (cached) and reports VmRSS over the run.")
@@ -60,18 +60,28 @@ def long_text(long_results, recordings):
     info = dict(recordings).get(f["name"], {})
     gen = info.get("generation") or {}
     rss = f["rss"] or {}
-    return ("`{}`: {:.0f} s of data ({}), bag {:.0f} MB, generated in {} CPU s / {} wall s. "
-            "VmRSS {:.0f} MB at {:.0f} s of data, {:.0f} MB at the end ({:+.0f} MB), sampled "
-            "peak {:.0f} MB, runner peak {:.0f} MB; ATE RMSE {} m over {:.0f} m; {:.3f} CPU-s/s."
+    early = rss.get("early_mb", 0.0)
+    growth_pct = 100.0 * rss.get("growth_mb", 0.0) / early if early else 0.0
+    return ("`{}`: {:.0f} s of data ({}), bag {:.0f} MB, generated in {} CPU s / {} wall s{}. "
+            "run_bag VmRSS {:.1f} MB at {:.0f} s of data, {:.1f} MB at the end ({:+.1f} MB, "
+            "{:+.1f} %: {} the 10 % of issue 7), peak (VmHWM) {}; map {} points at the end; "
+            "ATE RMSE {} m over {:.0f} m; {:.3f} CPU-s/s."
             .format(f["name"], f["data_s"], f["title"], info.get("bag_mb", 0.0),
-                    _f(gen.get("cpu_s")), _f(gen.get("wall_s")), rss.get("early_mb", 0.0),
+                    _f(gen.get("cpu_s")), _f(gen.get("wall_s")), _gen_rss(gen), early,
                     rss.get("mark_s", 0.0), rss.get("end_mb", 0.0), rss.get("growth_mb", 0.0),
-                    rss.get("sampled_peak_mb", 0.0), f["peak_rss_mb"],
+                    growth_pct, "within" if abs(growth_pct) <= 10.0 else "**outside**",
+                    _f(f["peak_rss_mb"], "{:.1f} MB"), _f(f.get("map_points")),
                     _f(f["ate_rmse_m"], "{:.3f}"), f["path_m"] or 0.0, f["cpu_s_per_s"])
             + tum_note(f)
-            + " The generation figures are those recorded when the cached recording was made "
-            "(.build/bench_cache; delete it to measure the current simulator, which writes "
-            "scans into the bag as it makes them).")
+            + " The runner's own `peak_rss_mb` ({:.0f} MB, getrusage ru_maxrss) is not its peak: "
+            "Linux keeps ru_maxrss across exec(), so it holds the RSS of the benchmark's Python "
+            "process the runner was forked from (see Definitions).".format(
+                f.get("runner_peak_rss_mb") or 0.0))
+
+
+def _gen_rss(gen):
+    mb = gen.get("peak_rss_mb")
+    return "" if mb is None else ", peak RSS {:.0f} MB".format(mb)
 
 
 def tum_note(f):

@@ -30,7 +30,7 @@ def table_rows(results):
                      "{:.3f}".format(f["cpu_s_per_s"]),
                      "{:.1f}/{:.1f}".format(f["rtf_cpu"], f["rtf_wall"]),
                      "{:.0f}k".format(f["fused_per_data_s"] / 1000.0),
-                     "{:.0f}".format(f["peak_rss_mb"]), _rss_growth(f), _odom(f),
+                     _n(f["peak_rss_mb"], "{:.0f}"), _rss_growth(f), _odom(f),
                      "{:.0f}/{:.0f}".format(f["latency"]["p50_ms"], f["latency"]["max_ms"])])
     return head, rows
 

@@ -9,6 +9,7 @@ import yaml
 from .suite import recording_key, simulate_args
 
 SAMPLE_PERIOD_S = 0.5
+TIME = "/usr/bin/time"  # GNU time, for the simulator's peak RSS
 CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
 
 
@@ -32,12 +33,17 @@ def ensure_recording(root, cache_dir, options, log):
         "--output", folder]
     log("  simulate: " + " ".join(cmd[1:]))
     cpu_before, wall_before = _children_cpu_s(), time.monotonic()
-    result = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    rss_file = os.path.join(folder, ".simulate_maxrss_kb")
+    timed = [TIME, "-f", "%M", "-o", rss_file] + cmd if os.path.exists(TIME) else cmd
+    result = subprocess.run(timed, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     if result.returncode != 0:
         raise RunError("scripts/simulate failed ({}):\n{}".format(result.returncode,
                                                                   result.stdout[-2000:]))
     generation = {"cpu_s": _children_cpu_s() - cpu_before,
                   "wall_s": time.monotonic() - wall_before}
+    if os.path.exists(rss_file):  # GNU time: a small parent, so its child's maxrss is its own
+        with open(rss_file, "r", encoding="utf-8") as f:
+            generation["peak_rss_mb"] = int(f.read().split()[-1]) / 1024.0
     with open(done, "w", encoding="utf-8") as f:
         yaml.safe_dump(generation, f)
     return folder, _read_yaml(os.path.join(folder, "meta.yaml")), generation
@@ -72,22 +78,30 @@ def _bag_position(pid, bag_path):
 
 
 def _proc_sample(pid, bag_path):
-    """(VmRSS MB, process CPU s, bag read offset) of a live process, or None when it is gone."""
+    """(VmRSS MB, process CPU s, bag read offset, VmHWM MB) of a live process, or None.
+
+    VmHWM is the peak RSS of the process's own memory since its last exec(). getrusage's
+    ru_maxrss (run_bag's peak_rss_mb) is not: Linux keeps it across exec(), and a child forked
+    from this Python process starts with this process's RSS, so it reports the benchmark's own
+    memory (70-95 MB with numpy and matplotlib loaded) instead of run_bag's.
+    """
     try:
         with open("/proc/{}/status".format(pid), "r") as f:
-            rss_kb = next(int(l.split()[1]) for l in f if l.startswith("VmRSS:"))
+            status = {l.split(":")[0]: l.split()[1] for l in f if l.startswith(("VmRSS:",
+                                                                                 "VmHWM:"))}
+        rss_kb, hwm_kb = int(status["VmRSS"]), int(status["VmHWM"])
         with open("/proc/{}/stat".format(pid), "r") as f:
             fields = f.read().rsplit(")", 1)[1].split()
         cpu_s = (int(fields[11]) + int(fields[12])) / CLOCK_TICKS  # utime + stime
-    except (OSError, StopIteration, IndexError, ValueError):
+    except (OSError, KeyError, IndexError, ValueError):
         return None
-    return rss_kb / 1024.0, cpu_s, _bag_position(pid, bag_path)
+    return rss_kb / 1024.0, cpu_s, _bag_position(pid, bag_path), hwm_kb / 1024.0
 
 
 def run_bag(root, recording, config, overrides, output, log):
     """Runs scripts/run_bag, sampling its RSS, CPU and read bytes every SAMPLE_PERIOD_S.
 
-    Returns the samples as a list of (wall s, RSS MB, CPU s, bag offset or None).
+    Returns the samples as a list of (wall s, RSS MB, CPU s, bag offset, VmHWM MB).
     The bag offset of a sample before the bag is open (or after it is closed) is the last
     known one (0 before). scripts/run_bag
     exec()s the runner, so the sampled pid is run_bag itself after the environment set-up.
@@ -109,7 +123,8 @@ def run_bag(root, recording, config, overrides, output, log):
             sample = _proc_sample(proc.pid, bag)
             if sample:
                 offset = sample[2] if sample[2] is not None else offset
-                samples.append((time.monotonic() - start, sample[0], sample[1], offset))
+                samples.append((time.monotonic() - start, sample[0], sample[1], offset,
+                                sample[3]))
             time.sleep(SAMPLE_PERIOD_S)
     if proc.returncode != 0:
         with open(os.path.join(output, "run_bag.log"), "r", encoding="utf-8") as f:
