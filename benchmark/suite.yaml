@@ -80,9 +80,10 @@ runs:
     config: ouster_os1
     quick_duration: 20
 
-# --long: memory over a long recording (is RSS flat?). VLP-16 is the lightest bag per second;
-# the simulator keeps the whole recording in memory before writing (docs/SIMULATOR.md), which
-# bounds the duration that can be generated on this machine. --long-duration overrides it.
+# --long: memory over a long recording (is RSS flat?). VLP-16 is the lightest bag per second
+# (~6.4 MB/s uncompressed: 11.5 GB for 1800 s). The simulator streams the recording into the bag
+# (docs/SIMULATOR.md), so its memory does not depend on the duration. --long-duration overrides
+# it; --long-section-only runs only this and rewrites only its part of docs/BENCHMARK.md.
 long:
   name: long_vlp16_legged
   title: long run, VLP-16 legged laps of the warehouse

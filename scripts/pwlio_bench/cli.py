@@ -30,6 +30,9 @@ def parse_args(argv, root):
     p.add_argument("--docs", metavar="DIR", default=os.path.join(root, "docs"),
                    help="where BENCHMARK.md and benchmark/*.png go")
     p.add_argument("--no-docs", action="store_true", help="print the table only")
+    p.add_argument("--long-section-only", action="store_true",
+                   help="run only the long recording and rewrite only its parts of "
+                   "BENCHMARK.md (section, runs-list line, recordings row, long_*.png)")
     return p.parse_args(argv)
 
 
@@ -58,6 +61,8 @@ def main(argv, root):
     os.environ.setdefault("PWLIO_WS", os.path.join(root, ".build", "ws"))
     try:
         suite = load_suite(args.suite)
+        if args.long_section_only:
+            args.only, args.long = suite["long"]["name"], True
         runs = select_runs(suite, args.only, args.quick, args.long, args.long_duration)
     except SuiteError as e:
         print("error: {}".format(e), file=sys.stderr)
@@ -92,6 +97,13 @@ def main(argv, root):
     if args.no_docs:
         return 0
     png_dir = os.path.join(args.docs, "benchmark")
+    if args.long_section_only:
+        plots.all_plots(long_results, png_dir, "long_")
+        document.update_long(os.path.join(args.docs, "BENCHMARK.md"), {
+            "command": command, "runs": runs, "recordings": recordings,
+            "long_text": long_text(long_results, recordings)})
+        log("\nupdated the long run in {} ({:.0f} s)".format(args.docs, time.monotonic() - start))
+        return 0
     plot_sets = [("", plots.all_plots(main_results, png_dir))]
     if long_results:
         plot_sets.append((" (long run)", plots.all_plots(long_results, png_dir, "long_")))

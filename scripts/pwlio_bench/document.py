@@ -122,3 +122,37 @@ def write(path, ctx):
               "## Notes from the runs", "", report.notes_section(ctx["all_results"]), ""]
     with open(path, "w", encoding="utf-8") as f:
         f.write("\n".join(parts))
+
+
+def _replace_between(text, start, end, new):
+    i = text.index(start) + len(start)
+    j = text.index(end, i)
+    return text[:i] + new + text[j:]
+
+
+def _replace_line(text, prefix, new):
+    lines = text.split("\n")
+    hits = [k for k, l in enumerate(lines) if l.startswith(prefix)]
+    if hits:
+        lines[hits[0]] = new
+    return "\n".join(lines)
+
+
+def update_long(path, ctx):
+    """Rewrites only the long run's parts of an existing BENCHMARK.md (its section, its line in
+    the runs list and in the recordings table), leaving the other runs' figures as they were."""
+    with open(path, "r", encoding="utf-8") as f:
+        text = f.read()
+    long_run = next(r for r in ctx["runs"] if r.get("long"))
+    stamp = "Updated by `{}` on {} UTC (load average {}).\n\n".format(
+        ctx["command"], datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M"), machine()["load"])
+    text = _replace_between(text, "## Long run: does memory stay flat?\n\n", "\n## Plots",
+                            stamp + ctx["long_text"] + "\n")
+    bullet = runs_list([long_run]).split("\n")[-1]
+    text = _replace_line(text, "- `{}`:".format(long_run["name"]), bullet)
+    rows = report.recordings_section(ctx["recordings"]).split("\n")
+    row = next((r for r in rows if r.startswith("| {} |".format(long_run["name"]))), None)
+    if row:
+        text = _replace_line(text, "| {} |".format(long_run["name"]), row)
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(text)

@@ -56,7 +56,7 @@ def long_text(long_results, recordings):
     if not long_results:
         return ("Not run in this invocation: `scripts/benchmark --long [--long-duration S]` "
                 "generates the long recording (cached) and reports VmRSS over the run.")
-    f, _ = long_results[0]
+    f, series = long_results[0]
     info = dict(recordings).get(f["name"], {})
     gen = info.get("generation") or {}
     rss = f["rss"] or {}
@@ -76,7 +76,24 @@ def long_text(long_results, recordings):
             + " The runner's own `peak_rss_mb` ({:.0f} MB, getrusage ru_maxrss) is not its peak: "
             "Linux keeps ru_maxrss across exec(), so it holds the RSS of the benchmark's Python "
             "process the runner was forked from (see Definitions).".format(
-                f.get("runner_peak_rss_mb") or 0.0))
+                f.get("runner_peak_rss_mb") or 0.0)
+            + "\n\nrun_bag's memory over the run (0.5 s /proc samples):\n\n"
+            + rss_over_time(series))
+
+
+def rss_over_time(series, marks=(60, 300, 600, 900, 1200, 1500, 1800, 2400, 3000, 3600)):
+    """Markdown table: run_bag's sampled VmRSS (and VmHWM) at data-time marks and at the end."""
+    progress, samples = series.get("progress"), series.get("samples") or []
+    if progress is None or not samples:
+        return ""
+    rows = ["| data s | VmRSS MB | VmHWM MB |", "|---|---|---|"]
+    end = float(progress[-1])
+    picks = [m for m in marks if m < end - 30] + [end]
+    for mark in picks:
+        i = min(int(sum(1 for p in progress if p < mark)), len(samples) - 1)
+        hwm = samples[i][4] if len(samples[i]) > 4 else float("nan")
+        rows.append("| {:.0f} | {:.1f} | {:.1f} |".format(mark, samples[i][1], hwm))
+    return "\n".join(rows)
 
 
 def _gen_rss(gen):

@@ -9,7 +9,9 @@ import unittest
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from pwlio_bench import figures, suite, targets  # noqa: E402
+import tempfile  # noqa: E402
+
+from pwlio_bench import document, figures, limits, suite, targets  # noqa: E402
 
 TARGETS = {"error_ratio": 0.7, "cpu_ratio": 0.5, "min_real_time_factor": 10.0}
 
@@ -105,6 +107,45 @@ class SuiteTest(unittest.TestCase):
         self.assertTrue(all(r["simulate"]["duration"] <= 20 for r in runs))
         with self.assertRaises(suite.SuiteError):
             suite.select_runs(s, only="no_such_run")
+
+
+
+class LongRunDocumentTest(unittest.TestCase):
+    def test_sampled_peak_is_vmhwm_not_the_runner_maxrss(self):
+        s = [(0.5 * i, 30.0 + (i == 3) * 5.0, 0.1 * i, 10 * i, 31.0 + i) for i in range(6)]
+        self.assertAlmostEqual(figures.sampled_peak_mb(s), 36.0)  # VmHWM of the last sample
+        old = [x[:4] for x in s]  # samples without VmHWM: the VmRSS maximum
+        self.assertAlmostEqual(figures.sampled_peak_mb(old), 35.0)
+
+    def test_rss_over_time_rows_at_marks_and_end(self):
+        s = [(0.5 * i, 40.0 + 0.01 * i, 0.1 * i, 0, 41.0) for i in range(2001)]
+        table = limits.rss_over_time({"samples": s, "progress": np.linspace(0, 1000, 2001)})
+        rows = table.split("\n")[2:]
+        self.assertEqual([r.split(" | ")[0] for r in rows],
+                         ["| 60", "| 300", "| 600", "| 900", "| 1000"])
+
+    def test_update_long_rewrites_only_the_long_parts(self):
+        doc = ("# Benchmark\n\n| main | table |\n\n- `main_run`: keep\n- `long_x`: old line\n\n"
+               "## Long run: does memory stay flat?\n\nold text\n\n## Plots\n\n"
+               "| long_x | `old` | 1 | 1.0 / 1.0 |\n")
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "BENCHMARK.md")
+            with open(path, "w", encoding="utf-8") as f:
+                f.write(doc)
+            run = {"name": "long_x", "title": "t", "config": "c", "long": True,
+                   "simulate": {"duration": 1800, "seed": 1}}
+            rec = [("long_x", {"folder": "/a/new", "bag_mb": 2.0,
+                               "generation": {"cpu_s": 3.0, "wall_s": 4.0}})]
+            document.update_long(path, {"command": "cmd", "runs": [run], "recordings": rec,
+                                        "long_text": "new text"})
+            with open(path, "r", encoding="utf-8") as f:
+                out = f.read()
+        self.assertIn("| main | table |", out)
+        self.assertIn("- `main_run`: keep", out)
+        self.assertIn("new text", out)
+        self.assertNotIn("old text", out)
+        self.assertIn("--duration 1800", out)
+        self.assertIn("| long_x | `new` | 2 | 3.0 / 4.0 |", out)
 
 
 if __name__ == "__main__":
