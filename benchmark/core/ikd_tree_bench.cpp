@@ -7,13 +7,12 @@
 // Scene: ground plane, two walls and a ceiling-free street, scanned by a sensor that moves 1 m per
 // scan along x (a 10 Hz, 10 m/s drive); the map is voxel-thinned (0.5 m by default) and windowed
 // to a 200 m cube around the sensor, as the pipeline does.
-#include <nanoflann.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <nanoflann.hpp>
 #include <random>
 #include <vector>
 
@@ -61,8 +60,9 @@ struct CloudAdaptor {
     return false;
   }
 };
-using StaticTree = nanoflann::KDTreeSingleIndexAdaptor<
-    nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>, CloudAdaptor, 3, std::uint32_t>;
+using StaticTree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>,
+                                        CloudAdaptor, 3, std::uint32_t>;
 
 void bruteKnn(const Cloud& map, const Eigen::Vector3f& q, int k, std::vector<float>& d2) {
   d2.clear();
@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
   if (argc > 6) config.min_rebuild_size = std::strtoul(argv[6], nullptr, 10);
   config.validate();
   IkdTree tree(config);
-  Timer insert_t, window_t, search_t, nano_build_t, nano_search_t;
+  Timer insert_t, window_t, search_t, ordered_t, nano_build_t, nano_search_t;
   std::size_t inserted = 0, offered = 0, removed = 0, queries = 0, nano_queries = 0;
   std::size_t max_nodes = 0, window_moves = 0;
   Box3 window;
@@ -107,6 +107,16 @@ int main(int argc, char** argv) {
       for (const auto& q : scan) tree.knn(q, k, max_d, out);
       search_t.end();
       queries += scan.size();
+      // The same queries in a spinning LiDAR's order (by azimuth), as the pipeline issues them:
+      // consecutive queries are close and find the tree's upper levels in the cache.
+      Cloud ordered = scan;
+      std::sort(ordered.begin(), ordered.end(),
+                [x](const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+                  return std::atan2(a.y(), a.x() - x) < std::atan2(b.y(), b.x() - x);
+                });
+      ordered_t.begin();
+      for (const auto& q : ordered) tree.knn(q, k, max_d, out);
+      ordered_t.end();
     }
     insert_t.begin();
     inserted += tree.insert(scan);
@@ -143,16 +153,19 @@ int main(int argc, char** argv) {
   std::printf("tree: balance_alpha %.2f, delete_alpha %.2f, min_rebuild_size %zu\n",
               config.balance_alpha, config.delete_alpha, config.min_rebuild_size);
   const double bytes = static_cast<double>(tree.memoryBytes());
-  std::printf("map: %zu live points, %zu stored (max %zu), %zu partial rebuilds, "
-              "%.1f MB (%.0f B/pt)\n",
-              tree.size(), tree.nodeCount(), max_nodes, tree.rebuildCount(), 1e-6 * bytes,
-              bytes / static_cast<double>(std::max<std::size_t>(tree.size(), 1)));
+  std::printf(
+      "map: %zu live points, %zu stored (max %zu), %zu partial rebuilds, "
+      "%.1f MB (%.0f B/pt)\n",
+      tree.size(), tree.nodeCount(), max_nodes, tree.rebuildCount(), 1e-6 * bytes,
+      bytes / static_cast<double>(std::max<std::size_t>(tree.size(), 1)));
   std::printf("ikd insert (thinned):  %8.3f ms/scan  %6.2f Mpts/s offered, %zu kept\n",
               1e3 * insert_t.total / scans, 1e-6 * offered / insert_t.total, inserted);
   std::printf("ikd window delete:     %8.3f ms/move  %zu moves, %zu points removed\n",
               1e3 * window_t.total / window_moves, window_moves, removed);
-  std::printf("ikd knn:               %8.3f us/query %6.2f Mq/s\n", 1e6 * search_t.total / queries,
-              1e-6 * queries / search_t.total);
+  std::printf("ikd knn:               %8.3f us/query %6.2f Mq/s (random order)\n",
+              1e6 * search_t.total / queries, 1e-6 * queries / search_t.total);
+  std::printf("ikd knn, scan order:   %8.3f us/query %6.2f Mq/s (sorted by azimuth)\n",
+              1e6 * ordered_t.total / queries, 1e-6 * queries / ordered_t.total);
   std::printf("ikd incremental total: %8.3f ms/scan (insert + window moves)\n",
               1e3 * (insert_t.total + window_t.total) / scans);
   std::printf("nanoflann rebuild:     %8.3f ms/scan (static tree over the live map)\n",
@@ -190,10 +203,11 @@ int main(int argc, char** argv) {
   std::printf("final map (%zu points), %zu probes:\n", map.size(), probe.size());
   std::printf("  build: ikd %.3f ms, nanoflann %.3f ms\n", 1e3 * fresh_build_t.total,
               1e3 * nano_one_t.total);
-  std::printf("  knn us/query: ikd incremental %.3f, ikd freshly built %.3f, nanoflann %.3f, "
-              "brute force %.1f\n",
-              1e6 * incr_t.total / n_probe, 1e6 * fresh_t.total / n_probe,
-              1e6 * nano_t.total / n_probe, 1e6 * brute_t.total / brute_queries);
+  std::printf(
+      "  knn us/query: ikd incremental %.3f, ikd freshly built %.3f, nanoflann %.3f, "
+      "brute force %.1f\n",
+      1e6 * incr_t.total / n_probe, 1e6 * fresh_t.total / n_probe, 1e6 * nano_t.total / n_probe,
+      1e6 * brute_t.total / brute_queries);
 
   // Box delete throughput on a fresh copy of the map: 1000 random 4 m boxes.
   IkdTree boxes(config);

@@ -29,23 +29,27 @@ float IkdTree::Impl::boxDistance(const Node& n, const Eigen::Vector4f& q) {
   return gap[0] * gap[0] + (gap[1] * gap[1] + gap[2] * gap[2]);
 }
 
-// Results nearest first (ties in the order found); `worst` is the pruning bound: max_d2 until k
+// Results nearest first (ties in the order found) in a caller-sized array of k slots, kept
+// sorted by insertion from the back (k is small); `worst` is the pruning bound: max_d2 until k
 // points are found, then the k-th squared distance.
 struct IkdTree::Impl::KnnQuery {
   Eigen::Vector4f q;
   std::size_t k;
   float worst;
-  std::vector<Neighbor>* out;
+  Neighbor* found;
+  std::size_t count = 0;
 
   void offer(const Eigen::Vector3f& p, float d2) {
-    if (out->size() == k) {
+    std::size_t at = count;
+    if (count == k) {
       if (d2 >= worst) return;
-      out->pop_back();
+      at = k - 1;  // the current k-th drops out
+    } else {
+      ++count;
     }
-    auto at = std::upper_bound(out->begin(), out->end(), d2,
-                               [](float d, const Neighbor& nb) { return d < nb.squared_distance; });
-    out->insert(at, Neighbor{p, d2});
-    if (out->size() == k) worst = out->back().squared_distance;
+    for (; at > 0 && found[at - 1].squared_distance > d2; --at) found[at] = found[at - 1];
+    found[at] = Neighbor{p, d2};
+    if (count == k) worst = found[k - 1].squared_distance;
   }
 };
 
@@ -53,15 +57,30 @@ void IkdTree::Impl::scanLeaf(const Node& n, KnnQuery& s) const {
   const Bucket& b = bucketOf(n);
   const float qx = s.q.x(), qy = s.q.y(), qz = s.q.z();
   const std::uint32_t count = n.size;
+  // Blocks of 8 slots (two SIMD registers), so the loop has no scalar tail; slots past `count`
+  // hold stale finite values or +inf, never read by the offer loop below.
+  static_assert(kBucket % 8 == 0, "bucket size must be a multiple of the block");
   float d2[kBucket];
-  for (std::uint32_t j = 0; j < count; ++j) {
-    const float dx = b.x[j] - qx;
-    const float dy = b.y[j] - qy;
-    const float dz = b.z[j] - qz;
-    d2[j] = dx * dx + (dy * dy + dz * dz);  // Eigen's squaredNorm order, bit for bit
+  for (std::uint32_t block = 0; block < count; block += 8) {
+    for (std::uint32_t j = block; j < block + 8; ++j) {
+      const float dx = b.x[j] - qx;
+      const float dy = b.y[j] - qy;
+      const float dz = b.z[j] - qz;
+      d2[j] = dx * dx + (dy * dy + dz * dz);  // Eigen's squaredNorm order, bit for bit
+    }
   }
+  // The slots within the bound as a bit mask (branch-free), then only those are offered, each
+  // checked again against the bound as it shrinks.
+  static_assert(kBucket <= 32, "the candidate mask is 32 bits");
+  std::uint32_t candidates = 0;
+  const float bound = s.worst;
   for (std::uint32_t j = 0; j < count; ++j)
+    candidates |= static_cast<std::uint32_t>(d2[j] <= bound) << j;
+  while (candidates != 0) {
+    const auto j = static_cast<std::uint32_t>(__builtin_ctz(candidates));
+    candidates &= candidates - 1;
     if (d2[j] <= s.worst) s.offer(b.point(j), d2[j]);
+  }
 }
 
 // An empty box is infinitely far and the bound is finite, so lazily tagged sub-trees are never
@@ -72,13 +91,15 @@ void IkdTree::Impl::knn(std::int32_t i, KnnQuery& s) const {
     scanLeaf(n, s);
     return;
   }
-  std::int32_t near = n.left, far = n.right;
-  float near_d2 = near == kNone ? kInf : boxDistance(nodes[near], s.q);
-  float far_d2 = far == kNone ? kInf : boxDistance(nodes[far], s.q);
-  if (far_d2 < near_d2) {
-    std::swap(near, far);
-    std::swap(near_d2, far_d2);
-  }
+  // Nearer child first (the left one on a tie), chosen with selects: which side is nearer is
+  // a coin toss for the branch predictor.
+  const float left_d2 = n.left == kNone ? kInf : boxDistance(nodes[n.left], s.q);
+  const float right_d2 = n.right == kNone ? kInf : boxDistance(nodes[n.right], s.q);
+  const bool right_first = right_d2 < left_d2;
+  const std::int32_t near = right_first ? n.right : n.left;
+  const std::int32_t far = right_first ? n.left : n.right;
+  const float near_d2 = right_first ? right_d2 : left_d2;
+  const float far_d2 = right_first ? left_d2 : right_d2;
   if (near_d2 <= s.worst) knn(near, s);
   if (far_d2 <= s.worst) knn(far, s);
 }
@@ -92,9 +113,11 @@ void IkdTree::knn(const Eigen::Vector3f& query, int k, float max_distance_m,
   const float max_d2 = std::min(max_distance_m * max_distance_m, std::numeric_limits<float>::max());
   const Eigen::Vector4f q = ikd::padded(query);
   if (Impl::boxDistance(t.nodes[t.root], q) > max_d2) return;
-  out.reserve(std::min(static_cast<std::size_t>(k), size()));
-  Impl::KnnQuery search{q, static_cast<std::size_t>(k), max_d2, &out};
+  // More than the live points can never be found: no need for more slots.
+  out.resize(std::min(static_cast<std::size_t>(k), size()));
+  Impl::KnnQuery search{q, out.size(), max_d2, out.data()};
   t.knn(t.root, search);
+  out.resize(search.count);
 }
 
 }  // namespace pointwise_lio::core
