@@ -1,0 +1,18 @@
+# Livox Avia (livox_ros_driver, xfer_format 1: livox_ros_driver/CustomMsg) with its built-in
+# BMI088 IMU, which publishes acceleration in g. docs/sensors/livox_avia.md.
+imu_topic: /livox/imu
+lidar_topic: /livox/lidar
+imu:
+  accel_unit: g
+imu_input:
+  preset: bmi088
+lidar:
+  # T_imu_lidar from the Avia manual (IMU offset inside the housing); LiDAR origin in IMU frame.
+  extrinsic_translation: [0.04165, 0.02326, -0.0284]
+  extrinsic_rotation: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+  min_range: 0.5
+  max_range: 200.0
+  downsample_voxel: 0.5
+cloud:
+  lidar_kind: solid_state      # non-repetitive pattern; CustomMsg carries offset_time per point
+  scan_period: 0.1

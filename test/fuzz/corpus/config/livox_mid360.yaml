@@ -1,0 +1,19 @@
+# Livox Mid-360 (livox_ros_driver2, xfer_format 1: livox_ros_driver2/CustomMsg) with its
+# built-in IMU (acceleration in g). docs/sensors/livox_mid360.md.
+imu_topic: /livox/imu
+lidar_topic: /livox/lidar
+imu:
+  accel_unit: g
+imu_input:
+  preset: bmi088
+lidar:
+  # T_imu_lidar from the Mid-360 manual: the IMU sits at (11.0, 23.29, -44.12) mm in the LiDAR
+  # frame, so the LiDAR origin in the IMU frame is the negation.
+  extrinsic_translation: [-0.011, -0.02329, 0.04412]
+  extrinsic_rotation: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+  min_range: 0.3
+  max_range: 70.0
+  downsample_voxel: 0.4
+cloud:
+  lidar_kind: solid_state
+  scan_period: 0.1

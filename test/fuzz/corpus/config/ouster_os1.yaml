@@ -1,0 +1,24 @@
+# Ouster OS1 (ouster_ros driver) with its built-in IMU. Points carry 't' (uint32 ns after the
+# header stamp). docs/sensors/ouster_os1.md.
+imu_topic: /ouster/imu
+lidar_topic: /ouster/points
+imu:
+  accel_unit: "m/s^2"
+imu_input:
+  preset: ouster
+lidar:
+  # T_imu_lidar for a cloud in the os_lidar frame, from the sensor metadata:
+  # lidar_to_sensor = 180 deg about z, 36.18 mm up; imu_to_sensor = (6.253, -11.775, 7.645) mm.
+  # For a cloud in os_sensor use rotation identity, translation [-0.006253, 0.011775, -0.007645].
+  extrinsic_translation: [-0.006253, 0.011775, 0.028535]
+  extrinsic_rotation: [-1.0, 0.0, 0.0,
+                       0.0, -1.0, 0.0,
+                       0.0, 0.0, 1.0]
+  min_range: 0.5
+  max_range: 120.0
+  downsample_voxel: 0.5
+cloud:
+  time_field: t
+  time_unit: ns
+  time_reference: relative
+  scan_period: 0.1             # 10 Hz modes (1024x10, 2048x10)

@@ -1,0 +1,30 @@
+# Boston Dynamics Spot with a Velodyne VLP-16 (custom driver: x y z intensity only, no per-point
+# time, no ring) and a VectorNav VN-100 IMU. docs/sensors/spot_vlp16_vectornav.md explains each
+# value. Replace the extrinsic below with your measured mount before trusting the odometry.
+imu_topic: /vectornav/IMU
+lidar_topic: /velodyne_points
+imu:
+  accel_unit: "m/s^2"          # the VectorNav ROS driver publishes m/s^2
+imu_input:
+  preset: vn100                # gyro +-2000 deg/s, accel +-16 g for the saturation check
+lidar:
+  # T_imu_lidar: maps a point from the LiDAR frame into the IMU frame. The translation is the
+  # LiDAR's origin expressed in the IMU frame (here: 0.1 m ahead of and 0.15 m above the IMU).
+  extrinsic_translation: [0.10, 0.0, 0.15]
+  extrinsic_rotation: [1.0, 0.0, 0.0,
+                       0.0, 1.0, 0.0,
+                       0.0, 0.0, 1.0]
+  min_range: 1.0               # Spot's own legs and body are within 1 m of the LiDAR
+  max_range: 100.0
+cloud:
+  time_field: auto             # none present: times are spread over the sweep by azimuth
+  lidar_kind: spinning
+  scan_period: 0.1             # VLP-16 at 600 rpm
+  body_box: [-0.6, -0.35, -0.6, 0.6, 0.35, 0.1]   # the robot, in the LiDAR frame
+node:
+  # Spot's driver already publishes odom -> body; ours lives beside it under other names.
+  map_frame: map
+  odom_frame: lio_odom
+  base_frame: lio_base_link
+  imu_frame: lio_imu
+  lidar_frame: lio_lidar

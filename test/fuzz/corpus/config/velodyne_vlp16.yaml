@@ -1,0 +1,17 @@
+# Velodyne VLP-16 with velodyne_pointcloud (fields x y z intensity ring time: float32 s after the
+# sweep start) and an external IMU (MicroStrain 3DM-GX5 here). docs/sensors/velodyne_vlp16.md.
+imu_topic: /imu/data
+lidar_topic: /velodyne_points
+imu:
+  accel_unit: "m/s^2"
+imu_input:
+  preset: 3dm_gx5              # gyro +-300 deg/s, accel +-8 g
+lidar:
+  extrinsic_translation: [0.0, 0.0, 0.10]   # T_imu_lidar: LiDAR origin in the IMU frame (m)
+  extrinsic_rotation: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+  min_range: 0.8
+  max_range: 100.0
+cloud:
+  time_field: auto             # finds 'time' (float32, s, relative to the header stamp)
+  scan_period: 0.1
+  stamp: start                 # velodyne_pointcloud stamps the sweep start (check your version)
