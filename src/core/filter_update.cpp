@@ -16,8 +16,23 @@ void PointwiseEkf::updateTwoEntry(int i, int j, double residual, double variance
   }
   if (!(s > 0.0)) return;
   const StateVector gain = pht / s;
+  if (has_extrinsic_) {
+    // h has no extrinsic entries: P_eh = rows i (and j) of the cross block.
+    ExtrinsicVector pht_e = P_xe_.row(i).transpose();
+    if (j >= 0) pht_e += P_xe_.row(j).transpose();
+    updateExtrinsicBlock(gain, pht_e, s, residual);
+  }
   x_ = boxplus(x_, gain * residual);
   P_.noalias() -= gain * pht.transpose();
+}
+
+void PointwiseEkf::updateExtrinsicBlock(const StateVector& gain, const ExtrinsicVector& pht_e,
+                                        double s, double correction) {
+  // Full P = [P, P_xe; P_xe^T, P_ee], K = [gain; gain_e]: the blocks of P - K (P h^T)^T.
+  const ExtrinsicVector gain_e = pht_e / s;
+  extrinsic_ = boxplus(extrinsic_, gain_e * correction);
+  P_xe_.noalias() -= gain * pht_e.transpose();
+  P_ee_.noalias() -= gain_e * pht_e.transpose();
 }
 
 ImuUpdateResult PointwiseEkf::updateImu(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel,
@@ -43,6 +58,7 @@ ImuUpdateResult PointwiseEkf::updateImu(const Eigen::Vector3d& gyro, const Eigen
   }
   // Rank-1 downdates are symmetric only up to rounding; re-symmetrise at the IMU rate.
   P_ = 0.5 * (P_ + P_.transpose()).eval();
+  if (has_extrinsic_) P_ee_ = 0.5 * (P_ee_ + P_ee_.transpose()).eval();
   return result;
 }
 
@@ -58,6 +74,29 @@ void PointwiseEkf::updatePoseScalar(const Eigen::Matrix<double, 6, 1>& h, double
   const double s = h.dot(pht.head<6>()) + variance;
   if (!(s > 0.0)) return;
   const StateVector gain = pht / s;
+  x_ = boxplus(x_, gain * (-residual));
+  P_.noalias() -= gain * pht.transpose();
+}
+
+double PointwiseEkf::poseExtrinsicInnovationVariance(const PoseExtrinsicJacobian& h,
+                                                     double variance) const {
+  const Eigen::Matrix<double, 6, 1> h_pose = h.head<6>();
+  const ExtrinsicVector h_e = h.tail<6>();
+  return h_pose.dot(P_.topLeftCorner<6, 6>() * h_pose) +
+         2.0 * h_pose.dot(P_xe_.topRows<6>() * h_e) + h_e.dot(P_ee_ * h_e) + variance;
+}
+
+void PointwiseEkf::updatePoseExtrinsicScalar(const PoseExtrinsicJacobian& h, double residual,
+                                             double variance) {
+  const Eigen::Matrix<double, 6, 1> h_pose = h.head<6>();
+  const ExtrinsicVector h_e = h.tail<6>();
+  // P h^T split into the state rows (24x6 + 24x6 work) and the extrinsic rows.
+  const StateVector pht = P_.leftCols<6>() * h_pose + P_xe_ * h_e;
+  const ExtrinsicVector pht_e = P_xe_.topRows<6>().transpose() * h_pose + P_ee_ * h_e;
+  const double s = h_pose.dot(pht.head<6>()) + h_e.dot(pht_e) + variance;
+  if (!(s > 0.0)) return;
+  const StateVector gain = pht / s;
+  updateExtrinsicBlock(gain, pht_e, s, -residual);
   x_ = boxplus(x_, gain * (-residual));
   P_.noalias() -= gain * pht.transpose();
 }

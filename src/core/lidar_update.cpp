@@ -53,9 +53,38 @@ PointResidual pointToPlane(const State& x, const Extrinsic& extrinsic,
   return out;
 }
 
-PointOutcome fusePoint(PointwiseEkf& filter, const IkdTree& map, const Extrinsic& extrinsic,
+ExtrinsicVector extrinsicJacobian(const State& x, const Extrinsic& extrinsic,
+                                  const Eigen::Vector3d& p_lidar, const Plane& plane) {
+  // p_imu = R_il Exp(dtheta_e) p_lidar + p_il + dp_e  =>  dp_imu = -R_il [p_lidar]x dtheta_e + dp_e
+  // r = n^T (R p_imu + p) + d  =>  dr/ddtheta_e = (p_lidar x R_il^T R^T n)^T, dr/ddp_e = (R^T n)^T
+  const Eigen::Vector3d n_imu = x.R_world_imu.transpose() * plane.normal;
+  ExtrinsicVector h;
+  h.head<3>() = p_lidar.cross(extrinsic.R_imu_lidar.transpose() * n_imu);
+  h.tail<3>() = n_imu;
+  return h;
+}
+
+namespace {
+
+// Innovation gate and update for a point residual that also depends on the estimated extrinsic.
+PointOutcome fuseWithExtrinsic(PointwiseEkf& filter, const PointResidual& res,
+                               const Eigen::Vector3d& p_lidar, const Plane& plane, double variance,
+                               double gate) {
+  PoseExtrinsicJacobian h;
+  h << res.h, extrinsicJacobian(filter.state(), filter.extrinsic(), p_lidar, plane);
+  const double s = filter.poseExtrinsicInnovationVariance(h, variance);
+  if (res.residual * res.residual > gate * gate * s) return PointOutcome::kRejected;
+  filter.updatePoseExtrinsicScalar(h, res.residual, variance);
+  return PointOutcome::kFused;
+}
+
+}  // namespace
+
+PointOutcome fusePoint(PointwiseEkf& filter, const IkdTree& map, const Extrinsic& fixed_extrinsic,
                        const PointUpdateConfig& config, const Eigen::Vector3d& p_lidar,
                        std::vector<Neighbor>& scratch, Eigen::Vector3d& p_world) {
+  const bool estimated = filter.estimatesExtrinsic();
+  const Extrinsic& extrinsic = extrinsicInUse(filter, fixed_extrinsic);
   p_world = pointToWorld(filter.state(), extrinsic, p_lidar);
   map.knn(p_world.cast<float>(), config.knn, static_cast<float>(config.max_neighbor_distance_m),
           scratch);
@@ -67,6 +96,11 @@ PointOutcome fusePoint(PointwiseEkf& filter, const IkdTree& map, const Extrinsic
   if (std::abs(res.residual) > config.max_residual_m) return PointOutcome::kRejected;
   const double variance = config.point_noise_m * config.point_noise_m + plane.rms * plane.rms;
   const double gate = config.residual_gate_sigma;
+  if (estimated) {
+    const PointOutcome outcome = fuseWithExtrinsic(filter, res, p_lidar, plane, variance, gate);
+    if (outcome == PointOutcome::kFused) p_world = pointToWorld(filter.state(), extrinsic, p_lidar);
+    return outcome;
+  }
   if (res.residual * res.residual > gate * gate * filter.poseInnovationVariance(res.h, variance)) {
     return PointOutcome::kRejected;
   }

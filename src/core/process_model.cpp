@@ -5,20 +5,21 @@
 namespace pointwise_lio::core {
 namespace {
 
-using RowBlock = Eigen::Matrix<double, 3, kStateDim>;
-
 // M <- F M for the transition F = I + (blocks); only the rotation, position and velocity rows
-// change. Reads the old rows before writing them.
-void applyTransitionRows(const TransitionBlocks& F, StateCovariance& M) {
+// change. Reads the old rows before writing them. M has the 24 state rows and any columns.
+template <int Cols>
+void applyTransitionRows(const TransitionBlocks& F, Eigen::Matrix<double, kStateDim, Cols>& M) {
+  using RowBlock = Eigen::Matrix<double, 3, Cols>;
   const double dt = F.dt;
-  const RowBlock rot = M.middleRows<3>(idx::kRot);
-  const RowBlock vel = M.middleRows<3>(idx::kVel);
+  const RowBlock rot = M.template middleRows<3>(idx::kRot);
+  const RowBlock vel = M.template middleRows<3>(idx::kVel);
   // d(acceleration) rows: a_w error = -R[acc]x dtheta + R dacc + dg  (F.vel_* carry a dt).
-  const RowBlock dacc_dt = F.vel_rot * rot + F.vel_acc * M.middleRows<3>(idx::kAcc) +
-                           dt * M.middleRows<3>(idx::kGrav);
-  M.middleRows<3>(idx::kPos) += dt * vel + 0.5 * dt * dacc_dt;
-  M.middleRows<3>(idx::kVel) += dacc_dt;
-  M.middleRows<3>(idx::kRot) = F.rot_rot * rot + F.rot_omega * M.middleRows<3>(idx::kOmega);
+  const RowBlock dacc_dt = F.vel_rot * rot + F.vel_acc * M.template middleRows<3>(idx::kAcc) +
+                           dt * M.template middleRows<3>(idx::kGrav);
+  M.template middleRows<3>(idx::kPos) += dt * vel + 0.5 * dt * dacc_dt;
+  M.template middleRows<3>(idx::kVel) += dacc_dt;
+  M.template middleRows<3>(idx::kRot) =
+      F.rot_rot * rot + F.rot_omega * M.template middleRows<3>(idx::kOmega);
 }
 
 }  // namespace
@@ -69,9 +70,39 @@ void propagateCovariance(const TransitionBlocks& F, const ProcessNoise& noise,
   }
 }
 
+void propagateCrossCovariance(const TransitionBlocks& F, CrossCovariance& P_xe) {
+  // The extrinsic rows of F are the identity: the cross block only sees the state rows.
+  applyTransitionRows(F, P_xe);
+}
+
 void PointwiseEkf::reset(const State& x, const StateCovariance& P) {
   x_ = x;
   P_ = P;
+  has_extrinsic_ = false;
+  P_xe_.setZero();
+  P_ee_.setZero();
+}
+
+void PointwiseEkf::estimateExtrinsic(const Extrinsic& initial, const ExtrinsicModel& model) {
+  has_extrinsic_ = true;
+  extrinsic_ = initial;
+  extrinsic_model_ = model;
+  ExtrinsicVector sigma;
+  sigma << Eigen::Vector3d::Constant(model.rotation_std_rad),
+      Eigen::Vector3d::Constant(model.translation_std_m);
+  P_ee_ = sigma.cwiseAbs2().asDiagonal();
+  // The first map will be built with this extrinsic, so it is anchored to the first LiDAR pose
+  // R_L = R R_e, p_L = R p_e + p, not to the IMU: an extrinsic error de moves the IMU pose (and
+  // gravity) in the map frame by G de, dx = G de (docs/ESTIMATOR.md). Prior: P + G S G^T.
+  const Eigen::Matrix3d& R = x_.R_world_imu;
+  const Eigen::Matrix3d& R_e = initial.R_imu_lidar;
+  Eigen::Matrix<double, kStateDim, kExtrinsicDim> G = Eigen::Matrix<double, kStateDim, 6>::Zero();
+  G.block<3, 3>(idx::kRot, 0) = -R_e;
+  G.block<3, 3>(idx::kPos, 0) = -R * so3::hat(initial.p_imu_lidar) * R_e;
+  G.block<3, 3>(idx::kPos, 3) = -R;
+  G.block<3, 3>(idx::kGrav, 0) = so3::hat(x_.gravity_world) * R * R_e;
+  P_xe_ = G * P_ee_;
+  P_ += G * P_ee_ * G.transpose();
 }
 
 void PointwiseEkf::propagate(double dt, const ProcessNoise& noise) {
@@ -83,6 +114,14 @@ void PointwiseEkf::propagate(double dt, const ProcessNoise& noise) {
   x_.v_world += a_world * dt;
   x_.R_world_imu = so3::normalize(x_.R_world_imu * F.rot_rot.transpose());
   propagateCovariance(F, noise, P_);
+  if (!has_extrinsic_) return;
+  propagateCrossCovariance(F, P_xe_);
+  const double q_rot = extrinsic_model_.rotation_walk * extrinsic_model_.rotation_walk * dt;
+  const double q_pos = extrinsic_model_.translation_walk * extrinsic_model_.translation_walk * dt;
+  for (int i = 0; i < 3; ++i) {
+    P_ee_(i, i) += q_rot;
+    P_ee_(3 + i, 3 + i) += q_pos;
+  }
 }
 
 }  // namespace pointwise_lio::core

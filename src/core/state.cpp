@@ -30,4 +30,18 @@ StateVector boxminus(const State& y, const State& x) {
   return dx;
 }
 
+Extrinsic boxplus(const Extrinsic& e, const ExtrinsicVector& de) {
+  Extrinsic f;
+  f.R_imu_lidar = so3::normalize(e.R_imu_lidar * so3::Exp(de.head<3>()));
+  f.p_imu_lidar = e.p_imu_lidar + de.tail<3>();
+  return f;
+}
+
+ExtrinsicVector boxminus(const Extrinsic& f, const Extrinsic& e) {
+  ExtrinsicVector de;
+  de.head<3>() = so3::Log(e.R_imu_lidar.transpose() * f.R_imu_lidar);
+  de.tail<3>() = f.p_imu_lidar - e.p_imu_lidar;
+  return de;
+}
+
 }  // namespace pointwise_lio::core

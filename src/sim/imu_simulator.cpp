@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "pointwise_lio/sim/random.hpp"
 #include "sim_internal.hpp"
 
 namespace pointwise_lio::sim::detail {
@@ -25,58 +24,72 @@ Eigen::Vector3d clip(const Eigen::Vector3d& v, double range) {
 
 }  // namespace
 
-void simulateImu(const SimConfig& config, const Trajectory& trajectory, Recording& out) {
-  Random rng(config.seed, kImuStream);
-  const double dt = 1.0 / config.imu_rate_hz;
-  const auto count =
-      static_cast<std::int64_t>(std::floor(config.duration_s * config.imu_rate_hz + 1e-9)) + 1;
-  const bool noisy = !config.noise_free;
-  Eigen::Vector3d b_gyro = Eigen::Vector3d::Zero(), b_accel = Eigen::Vector3d::Zero();
-  if (noisy) {
-    b_gyro = config.gyro_bias_initial * normal3(rng);
-    b_accel = config.accel_bias_initial * normal3(rng);
+ImuGenerator::ImuGenerator(const SimConfig& config, const Trajectory& trajectory)
+    : config_(config),
+      trajectory_(trajectory),
+      rng_(config.seed, kImuStream),
+      dt_(1.0 / config.imu_rate_hz),
+      count_(static_cast<std::int64_t>(std::floor(config.duration_s * config.imu_rate_hz + 1e-9)) +
+             1) {
+  if (!config.noise_free) {
+    b_gyro_ = config.gyro_bias_initial * normal3(rng_);
+    b_accel_ = config.accel_bias_initial * normal3(rng_);
   }
-  out.gyro_bias_initial = b_gyro;
-  out.accel_bias_initial = b_accel;
-  out.imu.reserve(count);
-  out.ground_truth.reserve(count);
-  double last_stamp = -1e300;
-  for (std::int64_t k = 0; k < count; ++k) {
-    const double t = k * dt;
-    const TrajectorySample truth = trajectory.evaluate(t);
-    GroundTruthPose pose;
-    pose.t = config.start_time_s + t;
-    pose.q_world_imu = truth.q_world_imu;
-    pose.p_world_imu = truth.p_world_imu;
-    out.ground_truth.push_back(pose);
+  gyro_bias_initial_ = b_gyro_;
+  accel_bias_initial_ = b_accel_;
+}
 
-    // f_imu = R_world_imu^T (a_world - g_world); omega_imu exact.
-    Eigen::Vector3d accel = truth.q_world_imu.conjugate() * (truth.a_world - gravityWorld());
-    Eigen::Vector3d gyro = truth.omega_imu;
-    if (noisy) {
-      accel += b_accel + config.accel_noise_m_s2 * normal3(rng);
-      gyro += b_gyro + config.gyro_noise_rad_s * normal3(rng);
-      b_accel += config.accel_bias_walk * std::sqrt(dt) * normal3(rng);
-      b_gyro += config.gyro_bias_walk * std::sqrt(dt) * normal3(rng);
-    }
-    // Timing options draw from the same stream only when enabled (default output unchanged).
-    double stamp = pose.t;
-    if (config.imu_time_jitter_s > 0.0) {
-      const double jitter =
-          std::clamp(config.imu_time_jitter_s * rng.normal(), -0.4 * dt, 0.4 * dt);
-      stamp = std::max(pose.t + jitter, last_stamp + 1e-6);
-    }
-    if (config.imu_dropout_probability > 0.0 && rng.uniform() < config.imu_dropout_probability) {
-      continue;
-    }
-    core::ImuSample sample;
-    sample.t = stamp;
-    sample.gyro_imu = clip(gyro, config.gyro_range_rad_s);
-    sample.accel_imu = clip(accel, config.accel_range_m_s2);
-    if (config.accel_in_g) sample.accel_imu /= kStandardGravity;
-    out.imu.push_back(sample);
-    last_stamp = stamp;
+bool ImuGenerator::next(GroundTruthPose& pose, core::ImuSample& sample, bool& kept) {
+  if (k_ >= count_) return false;
+  const SimConfig& config = config_;
+  const double t = k_ * dt_;
+  ++k_;
+  const TrajectorySample truth = trajectory_.evaluate(t);
+  pose.t = config.start_time_s + t;
+  pose.q_world_imu = truth.q_world_imu;
+  pose.p_world_imu = truth.p_world_imu;
+
+  // f_imu = R_world_imu^T (a_world - g_world); omega_imu exact.
+  Eigen::Vector3d accel = truth.q_world_imu.conjugate() * (truth.a_world - gravityWorld());
+  Eigen::Vector3d gyro = truth.omega_imu;
+  if (!config.noise_free) {
+    accel += b_accel_ + config.accel_noise_m_s2 * normal3(rng_);
+    gyro += b_gyro_ + config.gyro_noise_rad_s * normal3(rng_);
+    b_accel_ += config.accel_bias_walk * std::sqrt(dt_) * normal3(rng_);
+    b_gyro_ += config.gyro_bias_walk * std::sqrt(dt_) * normal3(rng_);
   }
+  // Timing options draw from the same stream only when enabled (default output unchanged).
+  double stamp = pose.t;
+  if (config.imu_time_jitter_s > 0.0) {
+    const double jitter =
+        std::clamp(config.imu_time_jitter_s * rng_.normal(), -0.4 * dt_, 0.4 * dt_);
+    stamp = std::max(pose.t + jitter, last_stamp_ + 1e-6);
+  }
+  kept = !(config.imu_dropout_probability > 0.0 &&
+           rng_.uniform() < config.imu_dropout_probability);
+  if (!kept) return true;
+  sample.t = stamp;
+  sample.gyro_imu = clip(gyro, config.gyro_range_rad_s);
+  sample.accel_imu = clip(accel, config.accel_range_m_s2);
+  if (config.accel_in_g) sample.accel_imu /= kStandardGravity;
+  last_stamp_ = stamp;
+  return true;
+}
+
+void simulateImu(const SimConfig& config, const Trajectory& trajectory, Recording& out) {
+  ImuGenerator imu(config, trajectory);
+  out.gyro_bias_initial = imu.gyroBiasInitial();
+  out.accel_bias_initial = imu.accelBiasInitial();
+  out.imu.reserve(imu.count());
+  out.ground_truth.reserve(imu.count());
+  GroundTruthPose pose;
+  core::ImuSample sample;
+  bool kept = false;
+  while (imu.next(pose, sample, kept)) {
+    out.ground_truth.push_back(pose);
+    if (kept) out.imu.push_back(sample);
+  }
+  out.imu_count = out.imu.size();
 }
 
 }  // namespace pointwise_lio::sim::detail

@@ -51,7 +51,8 @@ class PoseTable {
 }  // namespace
 
 void simulateLidar(const SimConfig& config, const Trajectory& trajectory, const Scene& scene,
-                   const LidarModel& lidar, Recording& out, const ScanSink& sink) {
+                   const LidarModel& lidar, Recording& out, const ScanSink& sink,
+                   const BeforeScan& before_scan) {
   Random rng(config.seed, kLidarStream);
   const LidarSpec& spec = lidar.spec();
   const double period = spec.scan_period_s;
@@ -95,6 +96,7 @@ void simulateLidar(const SimConfig& config, const Trajectory& trajectory, const 
     }
     ++out.scan_count;
     out.point_count += scan.points.size();
+    if (before_scan) before_scan(scan_start + period);
     if (sink) {
       sink(out, scan, channels);
     } else {

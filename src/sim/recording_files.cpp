@@ -52,16 +52,26 @@ std::string quoted(const std::string& s) { return "\"" + s + "\""; }
 
 }  // namespace
 
-void writeGroundTruthTum(const std::string& path, const Recording& rec) {
-  std::ofstream out = openFile(path);
+GroundTruthTumWriter::GroundTruthTumWriter(const std::string& path) : out_(openFile(path)) {}
+
+void GroundTruthTumWriter::add(const GroundTruthPose& g) {
   char line[256];
-  for (const GroundTruthPose& g : rec.ground_truth) {
-    const Eigen::Quaterniond q = g.q_world_imu.normalized();
-    std::snprintf(line, sizeof(line), "%.9f %.9f %.9f %.9f %.12f %.12f %.12f %.12f\n", g.t,
-                  g.p_world_imu.x(), g.p_world_imu.y(), g.p_world_imu.z(), q.x(), q.y(), q.z(),
-                  q.w());
-    out << line;
-  }
+  const Eigen::Quaterniond q = g.q_world_imu.normalized();
+  std::snprintf(line, sizeof(line), "%.9f %.9f %.9f %.9f %.12f %.12f %.12f %.12f\n", g.t,
+                g.p_world_imu.x(), g.p_world_imu.y(), g.p_world_imu.z(), q.x(), q.y(), q.z(),
+                q.w());
+  out_ << line;
+}
+
+void GroundTruthTumWriter::close() {
+  out_.close();
+  if (out_.fail()) throw std::runtime_error("cannot finish writing ground_truth.tum");
+}
+
+void writeGroundTruthTum(const std::string& path, const Recording& rec) {
+  GroundTruthTumWriter writer(path);
+  for (const GroundTruthPose& g : rec.ground_truth) writer.add(g);
+  writer.close();
 }
 
 void writeMetaYaml(const std::string& path, const Recording& rec, const BagDescription& bag) {
@@ -96,7 +106,7 @@ void writeMetaYaml(const std::string& path, const Recording& rec, const BagDescr
       << ", " << num(rec.q_imu_lidar.z()) << ", " << num(rec.q_imu_lidar.w()) << "]"
       << "\nlidar_time_offset: " << num(c.lidar_time_offset_s)
       << "  # LiDAR clock minus IMU clock, s\n"
-      << "imu:\n  rate: " << num(c.imu_rate_hz) << "\n  samples: " << rec.imu.size()
+      << "imu:\n  rate: " << num(c.imu_rate_hz) << "\n  samples: " << std::max(rec.imu_count, rec.imu.size())
       << "\n  accel_unit: " << (c.accel_in_g ? "g" : "m/s^2")
       << "\n  g_per_unit: " << num(kStandardGravity)
       << "\n  gyro_range: " << num(c.gyro_range_rad_s) << "  # rad/s per axis"

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -53,17 +54,18 @@ void validate(const SimConfig& c) {
 
 Recording simulate(const SimConfig& config) { return simulate(config, ScanSink()); }
 
-Recording simulate(const SimConfig& config, const ScanSink& on_scan) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  validate(config);
-  const Scene scene = makeScene(config.scene);
-  const LidarModel lidar(config.lidar, config.lidar_columns);
+namespace {
+
+Trajectory trajectoryFor(const SimConfig& config, const Scene& scene) {
   TrajectoryOptions options;
   options.duration_s = config.duration_s;
   options.static_start_s = config.static_start_s;
   options.moving_start = config.moving_start;
-  const Trajectory trajectory = makeTrajectory(config.trajectory, scene.track(), options);
+  return makeTrajectory(config.trajectory, scene.track(), options);
+}
 
+/// The recording without samples: config, LiDAR spec, scan period, extrinsic actually used.
+Recording header(const SimConfig& config, const LidarModel& lidar) {
   Recording out;
   out.config = config;
   out.lidar = lidar.spec();
@@ -75,10 +77,60 @@ Recording simulate(const SimConfig& config, const ScanSink& on_scan) {
     out.p_imu_lidar = config.p_imu_lidar;
     out.q_imu_lidar = config.q_imu_lidar.normalized();
   }
+  return out;
+}
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+Recording simulate(const SimConfig& config, const ScanSink& on_scan) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  validate(config);
+  const Scene scene = makeScene(config.scene);
+  const LidarModel lidar(config.lidar, config.lidar_columns);
+  const Trajectory trajectory = trajectoryFor(config, scene);
+  Recording out = header(config, lidar);
   detail::simulateImu(config, trajectory, out);
   if (config.lidar_enabled) detail::simulateLidar(config, trajectory, scene, lidar, out, on_scan);
-  out.generation_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  out.generation_time_s = secondsSince(wall_start);
+  return out;
+}
+
+Recording simulateStream(const SimConfig& config, const RecordingStream& stream) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  validate(config);
+  const Scene scene = makeScene(config.scene);
+  const LidarModel lidar(config.lidar, config.lidar_columns);
+  const Trajectory trajectory = trajectoryFor(config, scene);
+  Recording out = header(config, lidar);
+  detail::ImuGenerator imu(config, trajectory);
+  out.gyro_bias_initial = imu.gyroBiasInitial();
+  out.accel_bias_initial = imu.accelBiasInitial();
+  if (stream.on_start) stream.on_start(out);
+  // Poses up to `t` (trajectory time): one IMU period past a sweep end covers every sample
+  // stamped before it, also with time jitter (at most 0.4 periods).
+  auto emitImuUntil = [&](double t) {
+    GroundTruthPose pose;
+    core::ImuSample sample;
+    bool kept = false;
+    while (imu.nextTime() <= t && imu.next(pose, sample, kept)) {
+      out.imu_count += kept;
+      if (stream.on_imu) stream.on_imu(pose, kept ? &sample : nullptr);
+    }
+  };
+  const double period = 1.0 / config.imu_rate_hz;
+  if (config.lidar_enabled) {
+    const ScanSink sink = [&](const Recording&, const core::Scan& scan, const ScanChannels& ch) {
+      if (stream.on_scan) stream.on_scan(scan, ch);
+    };
+    detail::simulateLidar(config, trajectory, scene, lidar, out, sink,
+                          [&](double sweep_end_s) { emitImuUntil(sweep_end_s + period); });
+  }
+  emitImuUntil(std::numeric_limits<double>::infinity());
+  out.generation_time_s = secondsSince(wall_start);
   return out;
 }
 

@@ -116,14 +116,25 @@ void BagWriter::writeImuUntil(const Recording& rec, double t) {
   }
 }
 
+void BagWriter::writeScanMessage(const Recording& rec, const core::Scan& scan,
+                                 const ScanChannels& channels) {
+  // Record time: when the sweep ends, on the IMU clock.
+  const double done = scan.stamp - rec.config.lidar_time_offset_s + rec.scan_period_s;
+  const ScanView view{scan, channels, rec.lidar, rec.scan_period_s, scan_seq_++};
+  writeScan(bag_, view, description_, options_, ros::Time(done));
+}
+
 void BagWriter::addScan(const Recording& rec, const core::Scan& scan,
                         const ScanChannels& channels) {
   ScopedTimer timer(busy_s_);
-  // Record time: when the sweep ends, on the IMU clock.
-  const double done = scan.stamp - rec.config.lidar_time_offset_s + rec.scan_period_s;
-  writeImuUntil(rec, done);
-  const ScanView view{scan, channels, rec.lidar, rec.scan_period_s, scan_seq_++};
-  writeScan(bag_, view, description_, options_, ros::Time(done));
+  writeImuUntil(rec, scan.stamp - rec.config.lidar_time_offset_s + rec.scan_period_s);
+  writeScanMessage(rec, scan, channels);
+}
+
+BagDescription BagWriter::described() {
+  description_.write_time_s = busy_s_;
+  description_.bag_size_mb = static_cast<double>(std::filesystem::file_size(path_)) / 1e6;
+  return description_;
 }
 
 BagDescription BagWriter::finish(const Recording& rec) {
@@ -132,9 +143,37 @@ BagDescription BagWriter::finish(const Recording& rec) {
     writeImuUntil(rec, 1e300);
     bag_.close();
   }
-  description_.write_time_s = busy_s_;
-  description_.bag_size_mb = static_cast<double>(std::filesystem::file_size(path_)) / 1e6;
-  return description_;
+  return described();
+}
+
+void BagWriter::writePendingImuUntil(const Recording& header, double t) {
+  while (!pending_imu_.empty() && pending_imu_.front().t <= t) {
+    const auto seq = static_cast<std::uint32_t>(next_imu_++);
+    const core::ImuSample& s = pending_imu_.front();
+    bag_.write(header.lidar.imu_topic, ros::Time(s.t), imuMessage(header, s, seq));
+    pending_imu_.pop_front();
+  }
+}
+
+void BagWriter::addImu(const Recording&, const core::ImuSample& sample) {
+  pending_imu_.push_back(sample);
+}
+
+void BagWriter::addStreamedScan(const Recording& header, const core::Scan& scan,
+                                const ScanChannels& channels) {
+  ScopedTimer timer(busy_s_);
+  writePendingImuUntil(header,
+                       scan.stamp - header.config.lidar_time_offset_s + header.scan_period_s);
+  writeScanMessage(header, scan, channels);
+}
+
+BagDescription BagWriter::finishStreamed(const Recording& header) {
+  {
+    ScopedTimer timer(busy_s_);
+    writePendingImuUntil(header, 1e300);
+    bag_.close();
+  }
+  return described();
 }
 
 BagDescription describeBag(const Recording& rec, const BagOptions& options) {

@@ -7,6 +7,7 @@
 #include <rosbag/bag.h>
 
 #include <chrono>
+#include <deque>
 #include <string>
 
 #include "pointwise_lio/sim/recording_files.hpp"
@@ -32,13 +33,25 @@ class BagWriter {
   /// Writes the remaining IMU samples, closes the bag; what was written, for meta.yaml.
   BagDescription finish(const Recording& rec);
 
+  // Streaming (simulateStream): `header` has no samples; IMU samples are queued and written
+  // in time order before the first scan whose sweep ends after them. Same bytes as above.
+  void addImu(const Recording& header, const core::ImuSample& sample);
+  void addStreamedScan(const Recording& header, const core::Scan& scan,
+                       const ScanChannels& channels);
+  BagDescription finishStreamed(const Recording& header);
+
  private:
   void writeImuUntil(const Recording& rec, double t);
+  void writePendingImuUntil(const Recording& header, double t);
+  void writeScanMessage(const Recording& rec, const core::Scan& scan,
+                        const ScanChannels& channels);
+  BagDescription described();  ///< after closing: write time and size
   std::string path_;
   BagOptions options_;
   BagDescription description_;
   rosbag::Bag bag_;
-  std::size_t next_imu_ = 0;
+  std::size_t next_imu_ = 0;  ///< IMU messages written (their seq)
+  std::deque<core::ImuSample> pending_imu_;
   std::uint32_t scan_seq_ = 0;
   double busy_s_ = 0.0;  ///< wall time spent writing
 };

@@ -191,7 +191,10 @@ template ros1::livox1::CustomMsg livoxCustomMsg<ros1::livox1::CustomMsg>(const S
 template ros1::livox2::CustomMsg livoxCustomMsg<ros1::livox2::CustomMsg>(const ScanView&);
 
 sensor_msgs::Imu imuMessage(const Recording& rec, size_t index, std::uint32_t seq) {
-  const core::ImuSample& s = rec.imu[index];
+  return imuMessage(rec, rec.imu[index], seq);
+}
+
+sensor_msgs::Imu imuMessage(const Recording& rec, const core::ImuSample& s, std::uint32_t seq) {
   const SimConfig& c = rec.config;
   sensor_msgs::Imu msg;
   msg.header = header(s.t, rec.lidar.imu_frame, seq);

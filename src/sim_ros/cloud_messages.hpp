@@ -44,5 +44,7 @@ Msg livoxCustomMsg(const ScanView& v);
 
 /// sensor_msgs/Imu without orientation (orientation_covariance[0] = -1).
 sensor_msgs::Imu imuMessage(const Recording& rec, size_t index, std::uint32_t seq);
+/// The same for one sample; `rec` needs only its config and LiDAR spec (a streamed header).
+sensor_msgs::Imu imuMessage(const Recording& rec, const core::ImuSample& s, std::uint32_t seq);
 
 }  // namespace pointwise_lio::sim

@@ -146,17 +146,33 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-/// Simulates and writes the bag while the scans are made (only one scan in memory at a time).
-sim::Recording simulateToBag(const Options& o, sim::BagDescription& bag) {
-  const std::string path = (std::filesystem::path(o.output) / "data.bag").string();
+/// Simulates and writes the bag and ground_truth.tum as the samples are made: nothing of the
+/// recording is kept, so memory does not grow with the duration (only rosbag's own index of
+/// the messages written, a few dozen bytes per message).
+sim::Recording simulateToFiles(const Options& o, sim::BagDescription& bag) {
+  const std::filesystem::path dir(o.output);
+  sim::SimConfig config = o.config;
+  config.lidar_enabled = o.write_bag;  // --no-bag: text files only, no ray casting
+  sim::GroundTruthTumWriter tum((dir / "ground_truth.tum").string());
   std::unique_ptr<sim::BagWriter> writer;
-  sim::Recording rec = sim::simulate(
-      o.config, [&](const sim::Recording& so_far, const auto& scan, const auto& channels) {
-        if (!writer) writer = std::make_unique<sim::BagWriter>(path, so_far, o.bag);
-        writer->addScan(so_far, scan, channels);
-      });
-  if (!writer) writer = std::make_unique<sim::BagWriter>(path, rec, o.bag);
-  bag = writer->finish(rec);
+  sim::RecordingStream stream;
+  sim::Recording header;
+  stream.on_start = [&](const sim::Recording& h) {
+    header = h;
+    if (o.write_bag) {
+      writer = std::make_unique<sim::BagWriter>((dir / "data.bag").string(), header, o.bag);
+    }
+  };
+  stream.on_imu = [&](const sim::GroundTruthPose& truth, const pointwise_lio::core::ImuSample* s) {
+    tum.add(truth);
+    if (writer && s) writer->addImu(header, *s);
+  };
+  stream.on_scan = [&](const pointwise_lio::core::Scan& scan, const sim::ScanChannels& ch) {
+    writer->addStreamedScan(header, scan, ch);
+  };
+  sim::Recording rec = sim::simulateStream(config, stream);
+  tum.close();
+  bag = writer ? writer->finishStreamed(rec) : sim::describeBag(rec, o.bag);
   return rec;
 }
 
@@ -167,18 +183,14 @@ int main(int argc, char** argv) {
     const Options o = parse(argc, argv);
     std::filesystem::create_directories(o.output);
     sim::BagDescription bag;
-    sim::SimConfig config = o.config;
-    config.lidar_enabled = o.write_bag;  // --no-bag: text files only, no ray casting
-    const sim::Recording rec = o.write_bag ? simulateToBag(o, bag) : sim::simulate(config);
-    if (!o.write_bag) bag = sim::describeBag(rec, o.bag);
+    const sim::Recording rec = simulateToFiles(o, bag);
     const std::filesystem::path dir(o.output);
-    sim::writeGroundTruthTum((dir / "ground_truth.tum").string(), rec);
     sim::writeMetaYaml((dir / "meta.yaml").string(), rec, bag);
     sim::writeOdometryYaml((dir / "pointwise_lio.yaml").string(), rec, bag);
     std::printf("simulate: %s/%s/%s %.1f s: %zu IMU samples, %zu scans, %zu points in %.2f s "
                 "(of which writing the %.1f MB bag %.2f s) -> %s\n",
                 o.config.scene.c_str(), o.config.trajectory.c_str(), o.config.lidar.c_str(),
-                o.config.duration_s, rec.imu.size(), rec.scan_count, rec.point_count,
+                o.config.duration_s, rec.imu_count, rec.scan_count, rec.point_count,
                 rec.generation_time_s, bag.bag_size_mb, bag.write_time_s, o.output.c_str());
     return 0;
   } catch (const std::exception& e) {

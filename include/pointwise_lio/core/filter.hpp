@@ -2,6 +2,9 @@
 // the specific force, which follow random walks; IMU samples and LiDAR points are measurements,
 // each fused at its own time. All updates are scalar and sparse: an IMU channel touches two
 // error-state entries, a LiDAR point six (rotation, position), so no matrix is ever inverted.
+// With the LiDAR-IMU extrinsic estimated, the error state grows by 6 (state.hpp); its covariance
+// is kept as a cross block (24x6) and an own block (6x6) next to the 24x24 one, so a disabled
+// extrinsic costs nothing and leaves every result unchanged, and a point touches 12 entries.
 #pragma once
 
 #include <Eigen/Core>
@@ -37,6 +40,22 @@ StateCovariance denseTransition(const TransitionBlocks& F);
 void propagateCovariance(const TransitionBlocks& F, const ProcessNoise& noise,
                          StateCovariance& P);
 
+using CrossCovariance = Eigen::Matrix<double, kStateDim, kExtrinsicDim>;  ///< state x extrinsic
+using ExtrinsicCovariance = Eigen::Matrix<double, kExtrinsicDim, kExtrinsicDim>;
+/// Cross covariance of the (constant) extrinsic with the state: P_xe <- F P_xe.
+void propagateCrossCovariance(const TransitionBlocks& F, CrossCovariance& P_xe);
+
+/// Prior and process noise of the extrinsic states.
+struct ExtrinsicModel {
+  double rotation_std_rad = 0.05;   ///< initial std of dtheta_e per axis
+  double translation_std_m = 0.05;  ///< initial std of dp_e per axis
+  double rotation_walk = 0.0;       ///< random walk, rad/sqrt(s) (0: constant)
+  double translation_walk = 0.0;    ///< random walk, m/sqrt(s) (0: constant)
+};
+
+/// d residual / d [dtheta, dp, dtheta_e, dp_e] of a LiDAR point with estimated extrinsic.
+using PoseExtrinsicJacobian = Eigen::Matrix<double, 12, 1>;
+
 /// IMU measurement model: z_gyro = omega + bg + n_g, z_acc = acc + ba + n_a.
 struct ImuMeasurementModel {
   double gyro_noise = 0.01;     ///< rad/s per sample
@@ -54,9 +73,18 @@ struct ImuUpdateResult {
 
 class PointwiseEkf {
  public:
+  /// Sets state and covariance; the extrinsic is not estimated until estimateExtrinsic().
   void reset(const State& x, const StateCovariance& P);
   const State& state() const { return x_; }
   const StateCovariance& covariance() const { return P_; }
+
+  /// Adds the extrinsic to the estimated states (after reset()), uncorrelated with the rest.
+  void estimateExtrinsic(const Extrinsic& initial, const ExtrinsicModel& model);
+  bool estimatesExtrinsic() const { return has_extrinsic_; }
+  /// The estimated extrinsic (meaningful only when estimatesExtrinsic()).
+  const Extrinsic& extrinsic() const { return extrinsic_; }
+  const CrossCovariance& crossCovariance() const { return P_xe_; }
+  const ExtrinsicCovariance& extrinsicCovariance() const { return P_ee_; }
 
   /// Propagates state and covariance over dt >= 0 (s).
   void propagate(double dt, const ProcessNoise& noise);
@@ -68,13 +96,26 @@ class PointwiseEkf {
   void updatePoseScalar(const Eigen::Matrix<double, 6, 1>& h, double residual, double variance);
   /// Innovation variance h P_pose h^T + variance of such a residual.
   double poseInnovationVariance(const Eigen::Matrix<double, 6, 1>& h, double variance) const;
+  /// The same two for a residual that also depends on the estimated extrinsic (requires
+  /// estimatesExtrinsic()). Cost O(30 x 12) + rank-1.
+  void updatePoseExtrinsicScalar(const PoseExtrinsicJacobian& h, double residual, double variance);
+  double poseExtrinsicInnovationVariance(const PoseExtrinsicJacobian& h, double variance) const;
 
  private:
   /// Scalar update of z = x[i] + x[j] (j < 0: only x[i]) with the given residual.
   void updateTwoEntry(int i, int j, double residual, double variance);
+  /// Applies the gain of a scalar update to the extrinsic block, given P h^T split into the
+  /// state part (pht, before the update) and the extrinsic part (pht_e).
+  void updateExtrinsicBlock(const StateVector& gain, const ExtrinsicVector& pht_e, double s,
+                            double correction);
 
   State x_;
   StateCovariance P_ = StateCovariance::Identity();
+  bool has_extrinsic_ = false;
+  Extrinsic extrinsic_;
+  ExtrinsicModel extrinsic_model_;
+  CrossCovariance P_xe_ = CrossCovariance::Zero();
+  ExtrinsicCovariance P_ee_ = ExtrinsicCovariance::Zero();
 };
 
 }  // namespace pointwise_lio::core

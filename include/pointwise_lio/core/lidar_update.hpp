@@ -23,16 +23,16 @@ struct Plane {
 bool fitPlane(const std::vector<Neighbor>& neighbors, std::size_t min_points, double threshold_m,
               Plane& plane);
 
-/// T_imu_lidar as a rotation and a translation.
-struct Extrinsic {
-  Eigen::Matrix3d R_imu_lidar = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d p_imu_lidar = Eigen::Vector3d::Zero();
-};
-
 struct PointResidual {
   double residual = 0.0;             ///< n . p_world + d (m)
   Eigen::Matrix<double, 6, 1> h;     ///< d residual / d [dtheta, dp]
 };
+
+/// The extrinsic to transform points with: the filter's estimate when it estimates the extrinsic
+/// (filter/estimate_extrinsic), else the fixed, configured one.
+inline const Extrinsic& extrinsicInUse(const PointwiseEkf& filter, const Extrinsic& fixed) {
+  return filter.estimatesExtrinsic() ? filter.extrinsic() : fixed;
+}
 
 /// p_world = R_world_imu (R_imu_lidar p_lidar + p_imu_lidar) + p_world_imu.
 Eigen::Vector3d pointToWorld(const State& x, const Extrinsic& extrinsic,
@@ -40,6 +40,10 @@ Eigen::Vector3d pointToWorld(const State& x, const Extrinsic& extrinsic,
 /// Residual and Jacobian: h = [ (p_imu x R^T n)^T, n^T ].
 PointResidual pointToPlane(const State& x, const Extrinsic& extrinsic,
                            const Eigen::Vector3d& p_lidar, const Plane& plane);
+/// d residual / d [dtheta_e, dp_e] (extrinsic perturbed as in state.hpp):
+/// [ (p_lidar x (R_world_imu R_imu_lidar)^T n)^T, (R_world_imu^T n)^T ].
+ExtrinsicVector extrinsicJacobian(const State& x, const Extrinsic& extrinsic,
+                                  const Eigen::Vector3d& p_lidar, const Plane& plane);
 
 struct PointUpdateConfig {
   int knn = 5;
@@ -53,7 +57,9 @@ struct PointUpdateConfig {
 enum class PointOutcome { kFused, kRejected, kNoPlane };
 
 /// Matches one point against the map and, when a valid plane is found and the residual passes
-/// the absolute and the innovation gate, fuses it with variance point_noise^2 + plane rms^2. `p_world` returns the point in the world with the (updated) pose.
+/// the absolute and the innovation gate, fuses it with variance point_noise^2 + plane rms^2.
+/// `p_world` returns the point in the world with the (updated) pose. `extrinsic` is the fixed
+/// T_imu_lidar; when the filter estimates the extrinsic, its estimate is used (and updated).
 PointOutcome fusePoint(PointwiseEkf& filter, const IkdTree& map, const Extrinsic& extrinsic,
                        const PointUpdateConfig& config, const Eigen::Vector3d& p_lidar,
                        std::vector<Neighbor>& scratch, Eigen::Vector3d& p_world);

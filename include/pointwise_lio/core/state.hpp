@@ -1,6 +1,8 @@
 // The filter state on SO(3) x R^21 and its 24-dim error state.
 // Error-state layout (right perturbation of the rotation: R = R_hat Exp(dtheta)):
 //   [ dtheta(0:3) dp(3:6) dv(6:9) dbg(9:12) dba(12:15) dg(15:18) domega(18:21) dacc(21:24) ]
+// Optionally (filter/estimate_extrinsic) the LiDAR-IMU extrinsic adds a 6-dim block
+//   [ dtheta_e(0:3) dp_e(3:6) ]  with  R_imu_lidar = R_hat Exp(dtheta_e),  p_imu_lidar + dp_e.
 #pragma once
 
 #include <Eigen/Core>
@@ -34,9 +36,22 @@ struct State {
   Eigen::Vector3d acc_imu = Eigen::Vector3d::Zero();      ///< specific force, m/s^2 (bias-free)
 };
 
+/// T_imu_lidar as a rotation and a translation (p_imu = R_imu_lidar p_lidar + p_imu_lidar).
+struct Extrinsic {
+  Eigen::Matrix3d R_imu_lidar = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p_imu_lidar = Eigen::Vector3d::Zero();  ///< m, LiDAR origin in the IMU frame
+};
+
+constexpr int kExtrinsicDim = 6;
+using ExtrinsicVector = Eigen::Matrix<double, kExtrinsicDim, 1>;
+
 /// x [+] dx: rotation by right multiplication with Exp(dtheta), the rest by addition.
 State boxplus(const State& x, const StateVector& dx);
 /// y [-] x: the dx with x [+] dx == y.
 StateVector boxminus(const State& y, const State& x);
+/// e [+] de: R_imu_lidar Exp(de[0:3]), p_imu_lidar + de[3:6].
+Extrinsic boxplus(const Extrinsic& e, const ExtrinsicVector& de);
+/// f [-] e: the de with e [+] de == f.
+ExtrinsicVector boxminus(const Extrinsic& f, const Extrinsic& e);
 
 }  // namespace pointwise_lio::core

@@ -2,6 +2,7 @@
 // pointwise_lio.yaml (the odometry's parameters for the recording, nested YAML as in config/).
 #pragma once
 
+#include <fstream>
 #include <string>
 
 #include "pointwise_lio/sim/simulator.hpp"
@@ -20,6 +21,17 @@ struct BagDescription {
 
 /// "t x y z qx qy qz qw" per line at the IMU rate (IMU frame in the world frame, IMU clock).
 void writeGroundTruthTum(const std::string& path, const Recording& rec);
+
+/// The same file written one pose at a time (for simulateStream()).
+class GroundTruthTumWriter {
+ public:
+  explicit GroundTruthTumWriter(const std::string& path);  ///< throws when it cannot open
+  void add(const GroundTruthPose& pose);
+  void close();  ///< throws when a write failed
+
+ private:
+  std::ofstream out_;
+};
 /// Everything about the recording: scene, trajectory, sensor, topics, layout, extrinsic,
 /// IMU ranges/units/noise, seed, duration, generation time.
 void writeMetaYaml(const std::string& path, const Recording& rec, const BagDescription& bag);

@@ -81,6 +81,7 @@ struct Recording {
   Eigen::Vector3d gyro_bias_initial = Eigen::Vector3d::Zero();   ///< rad/s, drawn
   Eigen::Vector3d accel_bias_initial = Eigen::Vector3d::Zero();  ///< m/s^2, drawn
   double generation_time_s = 0.0;        ///< wall-clock time simulate() took
+  std::size_t imu_count = 0;             ///< IMU samples made (also when streamed)
   std::size_t scan_count = 0;            ///< scans made (also when streamed)
   std::size_t point_count = 0;           ///< points made (also when streamed)
 };
@@ -96,6 +97,21 @@ Recording simulate(const SimConfig& config);
 /// Same, but streams the scans to `on_scan` instead of storing them (bounded memory for long
 /// recordings): the returned Recording has empty scans and channels.
 Recording simulate(const SimConfig& config, const ScanSink& on_scan);
+
+/// A recording handed on piece by piece in record-time order, so that nothing of it is stored
+/// (memory does not grow with the duration).
+struct RecordingStream {
+  /// First, once: the recording without samples (config, LiDAR spec, extrinsic, drawn biases).
+  std::function<void(const Recording& header)> on_start;
+  /// Every ground-truth pose in time order (IMU rate) with its sample (nullptr: dropped out).
+  std::function<void(const GroundTruthPose& truth, const core::ImuSample* sample)> on_imu;
+  /// Every scan, after all poses up to one IMU period past its sweep end (IMU clock).
+  std::function<void(const core::Scan& scan, const ScanChannels& channels)> on_scan;
+};
+
+/// Streams the whole recording; returns its header with imu_count, scan_count and
+/// point_count (empty imu, ground_truth, scans and channels).
+Recording simulateStream(const SimConfig& config, const RecordingStream& stream);
 
 /// Throws std::invalid_argument naming the field (also called by simulate()).
 void validate(const SimConfig& config);

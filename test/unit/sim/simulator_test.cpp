@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <vector>
 
 namespace pointwise_lio::sim {
 namespace {
@@ -68,6 +69,57 @@ TEST(Simulator, StreamedScansEqualStoredScans) {
   EXPECT_EQ(streamed.scan_count, stored.scan_count);
   EXPECT_EQ(streamed.point_count, stored.point_count);
   EXPECT_GT(stored.point_count, 10000u);
+}
+
+// simulateStream(): every pose, sample and scan of the stored recording, in record-time order
+// (all IMU samples stamped before a sweep's end arrive before its scan), with IMU dropouts,
+// time jitter and a LiDAR clock offset; nothing is stored.
+TEST(Simulator, StreamedRecordingEqualsStoredInRecordTimeOrder) {
+  SimConfig c = small();
+  c.imu_dropout_probability = 0.05;
+  c.imu_time_jitter_s = 0.002;
+  c.lidar_time_offset_s = 0.03;
+  const Recording stored = simulate(c);
+  Recording stream_rec;
+  std::vector<core::ImuSample> imu;
+  std::vector<GroundTruthPose> truth;
+  std::size_t scans = 0, order_errors = 0, points = 0;
+  bool started = false;
+  RecordingStream stream;
+  stream.on_start = [&](const Recording& h) {
+    started = h.imu.empty() && h.ground_truth.empty();
+    stream_rec = h;
+  };
+  stream.on_imu = [&](const GroundTruthPose& g, const core::ImuSample* s) {
+    truth.push_back(g);
+    if (s) imu.push_back(*s);
+  };
+  stream.on_scan = [&](const core::Scan& scan, const ScanChannels& ch) {
+    const double sweep_end = scan.stamp - c.lidar_time_offset_s + stored.scan_period_s;
+    for (const core::ImuSample& s : stored.imu) {  // every earlier sample already delivered
+      if (s.t <= sweep_end && (imu.empty() || imu.back().t < s.t)) ++order_errors;
+    }
+    EXPECT_EQ(ch.ring, stored.channels[scans].ring);
+    points += scan.points.size();
+    ++scans;
+  };
+  const Recording streamed = simulateStream(c, stream);
+  EXPECT_TRUE(started);
+  EXPECT_EQ(stream_rec.gyro_bias_initial, stored.gyro_bias_initial);
+  EXPECT_EQ(order_errors, 0u);
+  ASSERT_EQ(imu.size(), stored.imu.size());
+  ASSERT_LT(imu.size(), truth.size()) << "the dropouts must drop samples";
+  for (std::size_t k = 0; k < imu.size(); ++k) {
+    EXPECT_EQ(imu[k].t, stored.imu[k].t);
+    EXPECT_EQ(imu[k].gyro_imu, stored.imu[k].gyro_imu);
+  }
+  ASSERT_EQ(truth.size(), stored.ground_truth.size());
+  EXPECT_EQ(truth.back().p_world_imu, stored.ground_truth.back().p_world_imu);
+  EXPECT_EQ(scans, stored.scans.size());
+  EXPECT_EQ(points, stored.point_count);
+  EXPECT_EQ(streamed.imu_count, stored.imu.size());
+  EXPECT_EQ(streamed.scan_count, stored.scan_count);
+  EXPECT_TRUE(streamed.imu.empty() && streamed.ground_truth.empty() && streamed.scans.empty());
 }
 
 TEST(Simulator, GroundTruthAtImuRate) {

@@ -75,6 +75,44 @@ TEST(BagWriter, SameSeedSameBytes) {
   fs::remove_all(dir);
 }
 
+// What scripts/simulate does now: the whole recording streamed (simulateStream), IMU samples
+// queued by the writer until a scan's sweep ends: the same bytes as the stored recording's bag,
+// also with IMU jitter, dropouts and a LiDAR clock offset; the same ground_truth.tum.
+TEST(BagWriter, StreamedRecordingSameBytesAsStored) {
+  const fs::path dir = tempDir("streamed");
+  SimConfig c = shortConfig("velodyne_vlp16");
+  c.imu_time_jitter_s = 0.002;
+  c.imu_dropout_probability = 0.05;
+  c.lidar_time_offset_s = 0.02;
+  BagOptions o;
+  const Recording stored = simulate(c);
+  writeBag((dir / "stored.bag").string(), stored, o);
+  writeGroundTruthTum((dir / "stored.tum").string(), stored);
+  std::unique_ptr<BagWriter> writer;
+  GroundTruthTumWriter tum((dir / "streamed.tum").string());
+  Recording header;
+  RecordingStream stream;
+  stream.on_start = [&](const Recording& h) {
+    header = h;
+    writer = std::make_unique<BagWriter>((dir / "streamed.bag").string(), header, o);
+  };
+  stream.on_imu = [&](const GroundTruthPose& g, const core::ImuSample* s) {
+    tum.add(g);
+    if (s) writer->addImu(header, *s);
+  };
+  stream.on_scan = [&](const core::Scan& scan, const ScanChannels& ch) {
+    writer->addStreamedScan(header, scan, ch);
+  };
+  const Recording rec = simulateStream(c, stream);
+  ASSERT_TRUE(writer);
+  writer->finishStreamed(rec);
+  tum.close();
+  EXPECT_GT(fs::file_size(dir / "stored.bag"), 10000u);
+  EXPECT_EQ(bytes(dir / "stored.bag"), bytes(dir / "streamed.bag"));
+  EXPECT_EQ(bytes(dir / "stored.tum"), bytes(dir / "streamed.tum"));
+  fs::remove_all(dir);
+}
+
 const sensor_msgs::PointField* field(const sensor_msgs::PointCloud2& c, const std::string& name) {
   for (const auto& f : c.fields) {
     if (f.name == name) return &f;
