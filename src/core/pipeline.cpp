@@ -21,7 +21,7 @@ double threadCpuMs() {
 }
 
 Pipeline::Impl::Impl(const PipelineConfig& cfg)
-    : config(cfg), initializer(cfg.imu, cfg.init), map(cfg.map.tree) {
+    : config(cfg), initializer(cfg.imu, cfg.init), map(cfg.map.tree), monitor(cfg.health) {
   noise.omega = cfg.filter.omega_process_noise;
   noise.acc = cfg.filter.acc_process_noise;
   noise.bg_walk = cfg.imu.gyro_bias_walk;
@@ -61,8 +61,12 @@ double Pipeline::Impl::horizon() const {
 ProcessOutput Pipeline::Impl::run(double horizon_time, bool flushing) {
   ProcessOutput out;
   out.scans.swap(finished_early);
-  const double point_limit = flushing ? kInf : std::min(horizon_time, max_imu_time);
-  while (true) {
+  // Points are not fused past a gap in the IMU data longer than health/max_imu_gap.
+  const bool running = initializer.initialized() && std::isfinite(last_imu_time);
+  const double gap_limit = running ? last_imu_time + config.health.max_imu_gap_s : kInf;
+  const double point_limit =
+      std::min(gap_limit, flushing ? kInf : std::min(horizon_time, max_imu_time));
+  while (!reset_requested) {
     PendingScan* next_scan = nullptr;
     for (PendingScan& s : scans) {
       if (!s.done() && (next_scan == nullptr || s.nextTime() < next_scan->nextTime())) {
@@ -73,6 +77,7 @@ ProcessOutput Pipeline::Impl::run(double horizon_time, bool flushing) {
     const double t_imu = imu_queue.empty() ? kInf : imu_queue.front().t;
     const bool point_ready = next_scan != nullptr && t_point <= point_limit;
     if (!imu_queue.empty() && t_imu <= horizon_time && (t_imu <= t_point || !point_ready)) {
+      if (imuGapTooLong(t_imu)) break;
       processImu(imu_queue.front(), out);
       imu_queue.pop_front();
     } else if (point_ready) {
@@ -84,6 +89,7 @@ ProcessOutput Pipeline::Impl::run(double horizon_time, bool flushing) {
   scans.erase(
       std::remove_if(scans.begin(), scans.end(), [](const PendingScan& s) { return s.done(); }),
       scans.end());
+  out.health_events.swap(events);
   return out;
 }
 
@@ -94,11 +100,22 @@ void Pipeline::Impl::acceptImu(const ImuSample& sample) {
     ++c.imu_dropped_invalid;
     return;
   }
+  if (absurdImu(sample)) {
+    ++c.imu_dropped_invalid;
+    ++health.imu_dropped_absurd;
+    return;
+  }
+  if (clockJumpedBack(sample.t)) {
+    ++c.imu_dropped_out_of_order;  // until confirmed as a clock jump
+    return holdJumpCandidate(sample);
+  }
+  jump_candidates.clear();  // a stray old sample, not a new clock: it stays dropped
   if (sample.t < filter_time) {
     ++c.imu_dropped_out_of_order;
     return;
   }
   insertImu(sample);
+  enforceQueueBounds();
 }
 
 void Pipeline::Impl::acceptScan(const Scan& scan) {
@@ -120,20 +137,26 @@ void Pipeline::Impl::acceptScan(const Scan& scan) {
   r.points_late = static_cast<std::size_t>(late - pre.points.begin());
   impl.counters.points_dropped_late += r.points_late;
   pending.points.assign(late, pre.points.end());
+  const std::size_t kept = pending.points.size();
+  const bool rejected = kept > 0 && dropPointsFarFromImu(pending.points, r);
   r.points_used = pending.points.size();
-  if (pre.points_in > pre.points_invalid)
-    impl.max_lidar_time = std::max(impl.max_lidar_time, r.t_last);
+  if (pre.points_in > pre.points_invalid && !rejected) {
+    const double t_last = pending.points.size() == kept ? r.t_last : pending.points.back().t;
+    impl.max_lidar_time = std::max(impl.max_lidar_time, t_last);
+  }
   r.cpu_ms = threadCpuMs() - cpu_start;
   if (pending.points.empty()) {
     r.map_size = impl.map.size();
     impl.finished_early.push_back(std::move(r));
   } else {
     impl.scans.push_back(std::move(pending));
+    enforceQueueBounds();
   }
 }
 
 Pipeline::Pipeline(PipelineConfig config) {
   config.validate();
+  config.health.validate();
   impl_ = std::make_unique<Impl>(config);
 }
 
@@ -142,6 +165,16 @@ Pipeline::~Pipeline() = default;
 void Pipeline::addImu(const ImuSample& sample) {
   impl_->record(sample);
   impl_->acceptImu(sample);
+  if (!impl_->reset_requested) return;
+  // The IMU clock jumped back (acceptImu confirmed it): start again on the new clock.
+  std::vector<ImuSample> new_clock;
+  new_clock.swap(impl_->jump_candidates);
+  impl_->counters.imu_dropped_out_of_order -= new_clock.size();
+  impl_ = Impl::restarted(*impl_, false);
+  for (const ImuSample& s : new_clock) {
+    impl_->record(s);
+    impl_->insertImu(s);
+  }
 }
 
 void Pipeline::addScan(const Scan& scan) {
@@ -149,25 +182,20 @@ void Pipeline::addScan(const Scan& scan) {
   impl_->acceptScan(scan);
 }
 
-ProcessOutput Pipeline::process() {
-  ProcessOutput out = impl_->run(impl_->horizon(), false);
-  while (impl_->bootstrap.replay_requested) impl_ = Impl::replayed(*impl_, false);
-  return out;
-}
+ProcessOutput Pipeline::process() { return Impl::runWithRecovery(impl_, false); }
 
-ProcessOutput Pipeline::flush() {
-  ProcessOutput out = impl_->run(kInf, true);
-  while (impl_->bootstrap.replay_requested) impl_ = Impl::replayed(*impl_, true);
-  return out;
-}
+ProcessOutput Pipeline::flush() { return Impl::runWithRecovery(impl_, true); }
 
 void Pipeline::reset() {
   const PipelineConfig config = impl_->config;
+  const HealthReport health = impl_->health;
   impl_ = std::make_unique<Impl>(config);
+  impl_->health = health;
 }
 
 const InitStatus& Pipeline::initStatus() const { return impl_->initializer.status(); }
 const InputCounters& Pipeline::inputCounters() const { return impl_->counters; }
+const HealthReport& Pipeline::health() const { return impl_->health; }
 bool Pipeline::hasOdometry() const { return impl_->has_odometry; }
 Odometry Pipeline::latestOdometry() const { return impl_->latest; }
 std::vector<Eigen::Vector3f> Pipeline::mapPoints() const { return impl_->map.points(); }

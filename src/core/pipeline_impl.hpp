@@ -7,10 +7,12 @@
 #include <vector>
 
 #include "pointwise_lio/core/filter.hpp"
+#include "pointwise_lio/core/health.hpp"
 #include "pointwise_lio/core/ikd_tree.hpp"
 #include "pointwise_lio/core/initializer.hpp"
 #include "pointwise_lio/core/lidar_update.hpp"
 #include "pointwise_lio/core/pipeline.hpp"
+#include "pointwise_lio/core/preprocess.hpp"
 
 namespace pointwise_lio::core {
 
@@ -29,6 +31,8 @@ struct PendingScan {
   bool started = false;
   FusionTotals at_start;
   std::vector<Eigen::Vector3f> map_points;  ///< to insert when the scan is complete
+  std::vector<double> abs_residuals;        ///< sampled |residual| of matched points (m)
+  std::size_t divergences_at_start = 0;     ///< HealthReport::divergences when it started
   bool done() const { return next >= points.size(); }
   double nextTime() const {
     return done() ? std::numeric_limits<double>::infinity() : points[next].t;
@@ -50,6 +54,21 @@ struct Bootstrap {
   PointwiseEkf imu_only;  ///< same start, IMU samples only
   double imu_only_time = 0.0;
   double start_time = 0.0;  ///< filter start (s)
+};
+
+/// The filter at the end of a healthy scan (time t).
+struct Snapshot {
+  bool valid = false;
+  PointwiseEkf filter;
+  double t = 0.0;  ///< s
+};
+
+/// What is restored on divergence: the state after the last-but-one healthy scan, confirmed by
+/// the healthy scan after it (a fault that begins just before a scan ends is often caught only
+/// during the next one, and the latest snapshot may already carry it).
+struct LastGood {
+  Snapshot confirmed;
+  Snapshot candidate;
 };
 
 struct Pipeline::Impl {
@@ -75,8 +94,31 @@ struct Pipeline::Impl {
   void followImuOnly(const ImuSample& sample, const Eigen::Vector3d& accel);
   /// A fresh Impl that has fused the old one's recorded inputs with its corrected v0.
   static std::unique_ptr<Impl> replayed(const Impl& old, bool flushing);
+  /// A fresh Impl after a health reset: counters, health report and events carried over, and
+  /// with `keep_imu` the IMU samples not fused yet (they re-initialise it).
+  static std::unique_ptr<Impl> restarted(Impl& old, bool keep_imu);
+  /// run() until no reset or bootstrap replay is pending; swaps `impl` for the new ones.
+  static ProcessOutput runWithRecovery(std::unique_ptr<Impl>& impl, bool flushing);
   void acceptImu(const ImuSample& sample);
   void acceptScan(const Scan& scan);
+
+  // Health (health_recovery.cpp): divergence checks, restore / reset, time anomalies.
+  bool stateHealthy();  ///< after a filter step; restores or requests a reset when not
+  HealthFault checkScanHealth(PendingScan& scan);  ///< at a scan's end; kNone: healthy
+  void onDivergence(HealthFault fault, const std::string& reason);
+  void requestReset(HealthFault fault, const std::string& reason);
+  void addEvent(HealthFault fault, HealthAction action, const std::string& reason);
+  bool imuGapTooLong(double t_next);  ///< requests a reset for a gap beyond the limit
+  /// Drops points far from the IMU stream; true when none is left (the scan is rejected).
+  bool dropPointsFarFromImu(std::vector<TimedPoint>& points, ScanReport& report);
+  bool absurdImu(const ImuSample& sample) const;
+  bool clockJumpedBack(double t) const;
+  /// Keeps a sample far behind the newest; enough of them in a row confirm a clock jump.
+  void holdJumpCandidate(const ImuSample& sample);
+  void enforceQueueBounds();
+  void updateImuRate(double t);
+  void emitOdometry(ProcessOutput& out);
+  void sampleResidual(PendingScan& scan, const State& before, const Eigen::Vector3d& p_lidar);
 
   PipelineConfig config;
   ProcessNoise noise;
@@ -103,6 +145,18 @@ struct Pipeline::Impl {
   InputCounters counters;
   std::vector<Neighbor> knn_scratch;
   Bootstrap bootstrap;
+
+  HealthMonitor monitor;
+  HealthReport health;
+  LastGood last_good;
+  int restores_in_row = 0;
+  bool probation = false;  ///< restored: the next healthy scan is not mapped yet
+  HealthFault last_divergence = HealthFault::kNone;
+  bool reset_requested = false;
+  double last_imu_time = -std::numeric_limits<double>::infinity();  ///< last IMU sample fused
+  std::size_t residual_counter = 0;
+  std::vector<HealthEvent> events;  ///< moved into the next ProcessOutput
+  std::vector<ImuSample> jump_candidates;  ///< samples on a clock that may have jumped back
 };
 
 /// Thread CPU time in ms.

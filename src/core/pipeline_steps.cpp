@@ -21,10 +21,10 @@ void Pipeline::Impl::processImu(const ImuSample& sample, ProcessOutput& out) {
     ++totals.imu_samples;
     totals.saturated_gyro += static_cast<std::size_t>(r.gyro_saturated);
     totals.saturated_accel += static_cast<std::size_t>(r.accel_saturated);
+    updateImuRate(sample.t);
+    if (!stateHealthy() && reset_requested) return;
   }
-  latest = odometry(filter_time);
-  has_odometry = true;
-  out.odometry.push_back(latest);
+  emitOdometry(out);
 }
 
 void Pipeline::Impl::processPointRun(PendingScan& scan, double t_end, ProcessOutput& out) {
@@ -32,8 +32,9 @@ void Pipeline::Impl::processPointRun(PendingScan& scan, double t_end, ProcessOut
   if (!scan.started) {
     scan.started = true;
     scan.at_start = totals;
+    scan.divergences_at_start = health.divergences;
   }
-  while (!scan.done() && scan.nextTime() <= t_end) fusePointGroup(scan, out);
+  while (!scan.done() && scan.nextTime() <= t_end && !reset_requested) fusePointGroup(scan, out);
   scan.report.cpu_ms += threadCpuMs() - cpu_start;
   if (scan.done()) finishScan(scan, out);
 }
@@ -54,11 +55,16 @@ void Pipeline::Impl::fusePointGroup(PendingScan& scan, ProcessOutput& out) {
     filter_time = t;
   }
   Eigen::Vector3d p_world;
+  const std::size_t mapped_before = scan.map_points.size(), world_before = r.points_world.size();
+  const auto sample_every = static_cast<std::size_t>(config.health.residual_sample_every);
   while (!scan.done() && scan.points[scan.next].t == t) {
     const Eigen::Vector3d p_lidar = scan.points[scan.next].p_lidar.cast<double>();
     ++scan.next;
+    const bool sample = ++residual_counter % sample_every == 0;
+    const State before = sample ? filter.state() : State();
     const PointOutcome outcome =
         fusePoint(filter, map, extrinsic, point_config, p_lidar, knn_scratch, p_world);
+    if (sample && outcome != PointOutcome::kNoPlane) sampleResidual(scan, before, p_lidar);
     if (outcome == PointOutcome::kRejected) {
       ++r.points_rejected;
       continue;
@@ -74,19 +80,29 @@ void Pipeline::Impl::fusePointGroup(PendingScan& scan, ProcessOutput& out) {
       scan.map_points.push_back(r.points_world.back());
     }
   }
+  if (!stateHealthy()) {  // restored (or a reset requested): the group is not mapped
+    scan.map_points.resize(mapped_before);
+    r.points_world.resize(world_before);
+    return;
+  }
   const int every = config.odometry_every_n_points;
   if (every > 0 && points_since_odometry >= static_cast<std::size_t>(every)) {
     points_since_odometry = 0;
-    latest = odometry(filter_time);
-    out.odometry.push_back(latest);
+    emitOdometry(out);
   }
 }
 
 void Pipeline::Impl::finishScan(PendingScan& scan, ProcessOutput& out) {
   const double cpu_start = threadCpuMs();
   ScanReport& r = scan.report;
-  map.insert(scan.map_points);
-  if (initializer.initialized()) moveMapWindow();
+  // A diverged scan's points would corrupt the map: they are not inserted, nor are those of
+  // the first healthy scan after a restore (it still pulls the restored state in).
+  const bool was_on_probation = probation;
+  if (checkScanHealth(scan) == HealthFault::kNone) {
+    if (!was_on_probation) map.insert(scan.map_points);
+    probation = false;
+  }
+  if (initializer.initialized() && !reset_requested) moveMapWindow();
   r.imu_samples = totals.imu_samples - scan.at_start.imu_samples;
   r.saturated_gyro_channels = totals.saturated_gyro - scan.at_start.saturated_gyro;
   r.saturated_accel_channels = totals.saturated_accel - scan.at_start.saturated_accel;

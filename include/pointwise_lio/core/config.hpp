@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "pointwise_lio/core/health.hpp"
 #include "pointwise_lio/core/ikd_tree.hpp"
 
 namespace pointwise_lio::core {
@@ -150,6 +151,7 @@ struct PipelineConfig {
   FilterConfig filter;
   MapConfig map;
   InitConfig init;
+  HealthConfig health;  ///< divergence and time-anomaly handling (health.hpp)
   /// Emit odometry after every IMU sample (always) and additionally every n fused points
   /// (0 = IMU rate only).
   int odometry_every_n_points = 0;
@@ -164,6 +166,7 @@ struct PipelineConfig {
     v.section("filter", filter);
     v.section("map", map);
     v.section("init", init);
+    v.section("health", health);
     v("odometry_every_n_points", odometry_every_n_points, "",
       "also publish odometry every n fused points (0: IMU rate)");
     v("max_lidar_wait", max_lidar_wait_s, "s", "longest wait for LiDAR data before running on IMU");

@@ -47,6 +47,9 @@ struct ScanReport {
   std::size_t saturated_accel_channels = 0;
   double cpu_ms = 0.0;           ///< thread CPU time spent on this scan's points
   std::size_t map_size = 0;      ///< live map points after the scan
+  double median_abs_residual_m = 0.0;  ///< of a sample of the matched points (0: none sampled)
+  /// Divergence found at the end of this scan (kNone: healthy); its points were not mapped.
+  HealthFault fault = HealthFault::kNone;
   /// Fused and mapped points of the scan in the world frame, each with its own pose.
   std::vector<Eigen::Vector3f> points_world;
 };
@@ -65,6 +68,8 @@ struct InitStatus {
 struct ProcessOutput {
   std::vector<Odometry> odometry;  ///< after every IMU sample (and every n points if configured)
   std::vector<ScanReport> scans;   ///< scans completed
+  /// Restores, resets and rejected scans since the last call (log them, throttled).
+  std::vector<HealthEvent> health_events;
 };
 
 /// Counters for bad or late input, for diagnostics.
@@ -75,6 +80,7 @@ struct InputCounters {
   std::size_t scans_received = 0;
   std::size_t points_dropped_late = 0;       ///< older than data already processed
   std::size_t points_dropped_invalid = 0;
+  std::size_t points_dropped_time = 0;       ///< time far from the IMU stream (health/)
 };
 
 class Pipeline {
@@ -97,6 +103,8 @@ class Pipeline {
 
   const InitStatus& initStatus() const;
   const InputCounters& inputCounters() const;
+  /// Divergence / time-anomaly totals and the latest event; survives reset().
+  const HealthReport& health() const;
   bool hasOdometry() const;
   Odometry latestOdometry() const;
   std::vector<Eigen::Vector3f> mapPoints() const;  ///< live local-map points, world frame
