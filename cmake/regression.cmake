@@ -1,11 +1,19 @@
 # ROS-free regression tests: the Pipeline on simulated recordings, with accuracy thresholds.
-# Each test_regression_<name> runs in well under a minute of CPU.
+# Each test_regression_<name> runs in well under a minute of CPU. yaml-cpp reads the shipped
+# config/<setup>.yaml (setup_config.hpp), so the tests run the setups' own configurations.
+find_package(yaml-cpp REQUIRED)
+if(TARGET yaml-cpp)
+  set(PWLIO_REGRESSION_YAML yaml-cpp)
+else()
+  set(PWLIO_REGRESSION_YAML ${YAML_CPP_LIBRARIES})
+endif()
 if(TARGET pointwise_lio_sim)
   file(GLOB PWLIO_REGRESSION_TESTS CONFIGURE_DEPENDS
     ${PROJECT_SOURCE_DIR}/test/regression/*_test.cpp)
   foreach(file ${PWLIO_REGRESSION_TESTS})
     get_filename_component(stem ${file} NAME_WE)
-    pwlio_add_gtest(test_regression_${stem} SOURCES ${file} LIBS pointwise_lio_sim)
+    pwlio_add_gtest(test_regression_${stem} SOURCES ${file}
+      LIBS pointwise_lio_sim ${PWLIO_REGRESSION_YAML})
   endforeach()
 endif()
 
@@ -14,4 +22,9 @@ if(TARGET pointwise_lio_sim AND PWLIO_BENCHMARKS)
   add_executable(bench_pipeline_sim ${PROJECT_SOURCE_DIR}/test/regression/pipeline_bench.cpp)
   target_link_libraries(bench_pipeline_sim PRIVATE pointwise_lio_sim)
   pwlio_target_warnings(bench_pipeline_sim)
+  # Memory and map size over a long streamed run (simulateStream -> Pipeline), no ROS.
+  add_executable(bench_long_run_sim ${PROJECT_SOURCE_DIR}/test/regression/long_run_bench.cpp)
+  target_link_libraries(bench_long_run_sim PRIVATE pointwise_lio_sim ${PWLIO_REGRESSION_YAML})
+  target_compile_definitions(bench_long_run_sim PRIVATE PWLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  pwlio_target_warnings(bench_long_run_sim)
 endif()

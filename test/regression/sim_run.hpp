@@ -6,6 +6,10 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "pointwise_lio/core/pipeline.hpp"
@@ -141,6 +145,22 @@ inline core::PipelineConfig configFor(const sim::Recording& rec) {
   c.imu.accel_range_m_s2 = sc.accel_range_m_s2;
   c.imu.accel_unit = sc.accel_in_g ? "g" : "m/s^2";
   return c;
+}
+
+/// The simulation seed of a regression run: PWLIO_REGRESSION_SEED (default 1), so that the
+/// thresholds can be checked against other realisations of the same recording.
+inline std::uint64_t regressionSeed() {
+  const char* text = std::getenv("PWLIO_REGRESSION_SEED");
+  return text && *text ? std::strtoull(text, nullptr, 10) : 1u;
+}
+
+/// One line of measured figures (in the test log, to re-measure the thresholds).
+inline void printScore(const std::string& name, const RunScore& s) {
+  std::printf("[figures] %s seed %llu: ATE %.4f m, max %.4f m, final %.4f m, NEES %.2f, "
+              "%zu scans, %.0f fused/scan, %.2f cpu ms/scan\n",
+              name.c_str(), static_cast<unsigned long long>(regressionSeed()), s.ate_m,
+              s.max_error_m, s.final_error_m, s.mean_pose_nees, s.scans,
+              double(s.points_fused) / std::max<std::size_t>(1, s.scans), s.cpu_ms_per_scan);
 }
 
 }  // namespace pointwise_lio::regression

@@ -1,0 +1,32 @@
+// Spot-like legged robot: a trotting VLP-16 (16 rings, 10 Hz) with a 200 Hz IMU in the
+// simulated warehouse (gait bounce and 19-33 Hz body vibration on the IMU), run with the shipped
+// config/spot_vlp16_vectornav.yaml merged with the recording's parameters (setup_config.hpp).
+#include <gtest/gtest.h>
+
+#include "setup_config.hpp"
+#include "sim_run.hpp"
+
+namespace pointwise_lio::regression {
+namespace {
+
+TEST(RegressionLegged, Vlp16WarehouseThirtySeconds) {
+  sim::SimConfig sc;
+  sc.scene = "warehouse";
+  sc.trajectory = "legged";
+  sc.lidar = "velodyne_vlp16";
+  sc.duration_s = 30.0;
+  sc.seed = regressionSeed();
+  const sim::Recording rec = sim::simulate(sc);
+  const RunScore s = runPipeline(rec, setupConfig("spot_vlp16_vectornav", rec));
+  printScore("legged 30 s", s);
+  // Measured (seeds 1 / 2 / 3, PWLIO_REGRESSION_SEED): ATE 5.9 / 7.0 / 5.4 mm, max 18.7 / 20.0 /
+  // 20.6 mm, final (unaligned) 146 / 28 / 128 mm over ~27 m; 2880 fused points per scan.
+  EXPECT_GE(s.scans, 298u);
+  EXPECT_GT(s.points_fused, 2000u * s.scans);
+  EXPECT_LT(s.ate_m, 0.02) << "ATE RMSE after SE(3) alignment";
+  EXPECT_LT(s.max_error_m, 0.05);
+  EXPECT_LT(s.final_error_m, 0.3) << "unaligned end-point error";
+}
+
+}  // namespace
+}  // namespace pointwise_lio::regression
