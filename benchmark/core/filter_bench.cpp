@@ -96,6 +96,25 @@ int main() {
     map.knn(queries[i].cast<float>(), point_config.knn, 1.5f, scratch);
   });
 
+  // The same with the extrinsic estimated (30-dim error state, 12-entry point rows).
+  core::PointwiseEkf ekf_x = freshFilter();
+  ekf_x.estimateExtrinsic(extrinsic, core::ExtrinsicModel{});
+  const double propagate_x = nsPerCall(n, [&](int) { ekf_x.propagate(1e-4, noise); });
+  const double imu_x = nsPerCall(n, [&](int) { ekf_x.updateImu(gyro, accel, imu_model); });
+  core::PoseExtrinsicJacobian h12;
+  h12 << h, 0.2, -0.5, 0.1, 0.0, 0.3, 0.9;
+  ekf_x = freshFilter();
+  ekf_x.estimateExtrinsic(extrinsic, core::ExtrinsicModel{});
+  const double point_update_x = nsPerCall(
+      n, [&](int i) { ekf_x.updatePoseExtrinsicScalar(h12, 1e-3 * (i % 7 - 3), 4e-4); });
+  ekf_x = freshFilter();
+  ekf_x.estimateExtrinsic(extrinsic, core::ExtrinsicModel{});
+  int fused_x = 0;
+  const double fuse_x = nsPerCall(static_cast<int>(queries.size()), [&](int i) {
+    fused_x += core::fusePoint(ekf_x, map, extrinsic, point_config, queries[i], scratch,
+                               p_world) == core::PointOutcome::kFused;
+  });
+
   std::printf("filter_bench (thread CPU ns per call; map of %zu points)\n", map.size());
   std::printf("  propagate (state + sparse covariance) : %8.0f\n", propagate);
   std::printf("  IMU update (6 scalar channels)        : %8.0f\n", imu);
@@ -103,5 +122,11 @@ int main() {
   std::printf("  map knn (k=%d, 1.5 m bound)            : %8.0f\n", point_config.knn, knn);
   std::printf("  full point fusion (knn+plane+update)  : %8.0f  (%d of %zu fused)\n", fuse, fused,
               queries.size());
+  std::printf("with filter/estimate_extrinsic (30-dim error state):\n");
+  std::printf("  propagate                             : %8.0f\n", propagate_x);
+  std::printf("  IMU update (6 scalar channels)        : %8.0f\n", imu_x);
+  std::printf("  point update (scalar, 30x12 + rank-1) : %8.0f\n", point_update_x);
+  std::printf("  full point fusion (knn+plane+update)  : %8.0f  (%d of %zu fused)\n", fuse_x,
+              fused_x, queries.size());
   return 0;
 }

@@ -87,8 +87,14 @@ void FilterConfig::validate() const {
   requirePositive("filter/max_residual", max_residual_m);
   require(residual_gate_sigma >= 1.0, "filter/residual_gate_sigma", residual_gate_sigma,
           "a value >= 1");
-  require(!estimate_extrinsic, "filter/estimate_extrinsic", estimate_extrinsic,
-          "false (online extrinsic estimation is not implemented yet)");
+  require(std::isfinite(extrinsic_rotation_std_rad) && extrinsic_rotation_std_rad > 0.0 &&
+              extrinsic_rotation_std_rad <= 0.5,
+          "filter/extrinsic_rotation_std", extrinsic_rotation_std_rad, "a value in (0, 0.5] rad");
+  require(std::isfinite(extrinsic_translation_std_m) && extrinsic_translation_std_m > 0.0 &&
+              extrinsic_translation_std_m <= 1.0,
+          "filter/extrinsic_translation_std", extrinsic_translation_std_m, "a value in (0, 1] m");
+  requireNonNegative("filter/extrinsic_rotation_walk", extrinsic_rotation_walk);
+  requireNonNegative("filter/extrinsic_translation_walk", extrinsic_translation_walk);
 }
 
 void MapConfig::validate() const {
@@ -104,6 +110,25 @@ void InitConfig::validate() const {
           static_duration_s, "a value in [0.05, 10] s");
   requirePositive("init/max_static_gyro_std", max_static_gyro_std);
   requirePositive("init/max_static_accel_std", max_static_accel_std);
+  require(min_samples >= 2 && min_samples <= 10000, "init/min_samples", min_samples,
+          "an integer in [2, 10000]");
+  require(accel_unit_tolerance > 0.05 && accel_unit_tolerance <= 0.5, "init/accel_unit_tolerance",
+          accel_unit_tolerance, "a fraction in (0.05, 0.5] (wider bands overlap between units)");
+  requirePositive("init/static_rotation_std", static_rotation_std_rad);
+  requirePositive("init/static_velocity_std", static_velocity_std_m_s);
+  requirePositive("init/accel_bias_std", accel_bias_std_m_s2);
+  requirePositive("init/moving_rotation_std", moving_rotation_std_rad);
+  requirePositive("init/moving_velocity_std", moving_velocity_std_m_s);
+  requirePositive("init/moving_gyro_bias_std", moving_gyro_bias_std_rad_s);
+  requirePositive("init/moving_gravity_std", moving_gravity_std_m_s2);
+  require(bootstrap_max_replays >= 0 && bootstrap_max_replays <= 20, "init/bootstrap_max_replays",
+          bootstrap_max_replays, "an integer in [0, 20] (0: no bootstrap replay)");
+  requirePositive("init/bootstrap_converged_velocity", bootstrap_converged_velocity_m_s);
+  require(bootstrap_max_span_s > 0.0 && bootstrap_max_span_s <= 30.0, "init/bootstrap_max_span",
+          bootstrap_max_span_s, "a value in (0, 30] s");
+  require(bootstrap_max_scans >= 1 && bootstrap_max_scans <= 1000, "init/bootstrap_max_scans",
+          bootstrap_max_scans, "an integer in [1, 1000]");
+  requirePositive("init/static_max_velocity", static_max_velocity_m_s);
 }
 
 void PipelineConfig::validate() const {

@@ -118,7 +118,7 @@ void Pipeline::Impl::sampleResidual(PendingScan& scan, const State& before,
                 point_config.plane_threshold_m, plane)) {
     return;
   }
-  const Extrinsic& e = extrinsic;
+  const Extrinsic& e = extrinsicInUse(filter, extrinsic);  // the estimate if estimated
   scan.abs_residuals.push_back(std::abs(pointToPlane(before, e, p_lidar, plane).residual));
 }
 

@@ -9,6 +9,17 @@
 namespace pointwise_lio::core {
 namespace {
 
+// Priors that are not tuning knobs: the position defines the world origin (only kept off zero
+// for conditioning), gravity's magnitude is known, and omega / acc are measured directly by the
+// very next IMU sample, so their prior only has to be wide enough not to fight it.
+constexpr double kPositionStd = 1e-3;       ///< m
+constexpr double kStaticGravityStd = 1e-3;  ///< m/s^2
+constexpr double kGyroBiasStdFloor = 1e-3;  ///< rad/s, added to the window's standard error
+constexpr double kStaticOmegaStd = 0.05;    ///< rad/s
+constexpr double kMovingOmegaStd = 0.5;     ///< rad/s
+constexpr double kStaticAccStd = 0.2;       ///< m/s^2
+constexpr double kMovingAccStd = 2.0;       ///< m/s^2
+
 struct WindowStats {
   Eigen::Vector3d gyro_mean = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_mean = Eigen::Vector3d::Zero();
@@ -56,14 +67,16 @@ Eigen::Vector3d meanForceInLastFrame(const std::vector<ImuSample>& window) {
 
 }  // namespace
 
-bool detectAccelUnit(double mean_norm, double gravity_m_s2, std::string& unit, double& scale) {
-  // Bands of +-40 %: wide enough for a moving start, far apart (1 g vs 9.81).
-  if (mean_norm > 0.6 && mean_norm < 1.4) {
+bool detectAccelUnit(double mean_norm, double gravity_m_s2, std::string& unit, double& scale,
+                     double tolerance) {
+  // Bands of +-tolerance (40 %): wide enough for a moving start, far apart (1 g vs 9.81).
+  const double lo = 1.0 - tolerance, hi = 1.0 + tolerance;
+  if (mean_norm > lo && mean_norm < hi) {
     unit = "g";
     scale = gravity_m_s2;
     return true;
   }
-  if (mean_norm > 0.6 * gravity_m_s2 && mean_norm < 1.4 * gravity_m_s2) {
+  if (mean_norm > lo * gravity_m_s2 && mean_norm < hi * gravity_m_s2) {
     unit = "m/s^2";
     scale = 1.0;
     return true;
@@ -94,7 +107,8 @@ bool Initializer::addSample(const ImuSample& raw) {
   window_.push_back(raw);
   if (status_.state == InitState::kWaitingForImu) status_.state = InitState::kCollecting;
   const double span = window_.back().t - window_.front().t;
-  if (span < init_.static_duration_s || window_.size() < 10) {
+  if (span < init_.static_duration_s ||
+      window_.size() < static_cast<std::size_t>(init_.min_samples)) {
     if (status_.state != InitState::kFailed) {
       status_.message = "collecting IMU samples for initialisation (" + fmt(span) + " of " +
                         fmt(init_.static_duration_s) + " s)";
@@ -116,16 +130,17 @@ void Initializer::tryInitialize() {
   std::string unit = imu_.accel_unit;
   double scale = (unit == "g") ? imu_.gravity_m_s2 : 1.0;
   const double norm = s.accel_mean.norm();
-  if (unit == "auto" && !detectAccelUnit(norm, imu_.gravity_m_s2, unit, scale)) {
+  const double tolerance = init_.accel_unit_tolerance;
+  if (unit == "auto" && !detectAccelUnit(norm, imu_.gravity_m_s2, unit, scale, tolerance)) {
     return fail("accelerometer unit undetectable: mean norm " + fmt(norm) +
                 " fits neither 1 g nor " + fmt(imu_.gravity_m_s2) + " m/s^2");
   }
   const double f_norm = norm * scale;
-  if (std::abs(f_norm - imu_.gravity_m_s2) > 0.4 * imu_.gravity_m_s2) {
+  if (std::abs(f_norm - imu_.gravity_m_s2) > tolerance * imu_.gravity_m_s2) {
     return fail("mean specific force " + fmt(f_norm) + " m/s^2 with imu/accel_unit=" + unit +
                 " is far from gravity " + fmt(imu_.gravity_m_s2) + ": wrong unit?");
   }
-  const bool is_static = s.gyro_std <= init_.max_static_gyro_std &&
+  const bool is_static = !force_moving_ && s.gyro_std <= init_.max_static_gyro_std &&
                          s.accel_std * scale <= init_.max_static_accel_std;
   if (!is_static && !init_.allow_moving_start) {
     return fail("start is not static (gyro std " + fmt(s.gyro_std) + " rad/s, accel std " +
@@ -141,31 +156,32 @@ void Initializer::tryInitialize() {
     state_.R_world_imu = gravityAlignedRotation(s.accel_mean);
     state_.bg = s.gyro_mean;
     state_.acc_imu = s.accel_mean * scale;
-    set(idx::kRot, 0.01);
-    set(idx::kVel, 0.01);
-    set(idx::kBg, s.gyro_std / std::sqrt(n) + 1e-3);
+    set(idx::kRot, init_.static_rotation_std_rad);
+    set(idx::kVel, init_.static_velocity_std_m_s);
+    set(idx::kBg, s.gyro_std / std::sqrt(n) + kGyroBiasStdFloor);
   } else {
     // Moving start: the rotation-compensated mean specific force still points roughly up.
     state_.R_world_imu = gravityAlignedRotation(meanForceInLastFrame(window_));
     state_.omega_imu = last.gyro_imu;
     state_.acc_imu = last.accel_imu * scale;
-    set(idx::kRot, 0.2);
-    set(idx::kVel, 1.0);
-    set(idx::kBg, 0.02);
+    set(idx::kRot, init_.moving_rotation_std_rad);
+    set(idx::kVel, init_.moving_velocity_std_m_s);
+    set(idx::kBg, init_.moving_gyro_bias_std_rad_s);
   }
-  set(idx::kPos, 1e-3);
-  set(idx::kBa, 0.05);
-  set(idx::kGrav, is_static ? 1e-3 : 0.5);
-  set(idx::kOmega, is_static ? 0.05 : 0.5);
-  set(idx::kAcc, is_static ? 0.2 : 2.0);
+  set(idx::kPos, kPositionStd);
+  set(idx::kBa, init_.accel_bias_std_m_s2);
+  set(idx::kGrav, is_static ? kStaticGravityStd : init_.moving_gravity_std_m_s2);
+  set(idx::kOmega, is_static ? kStaticOmegaStd : kMovingOmegaStd);
+  set(idx::kAcc, is_static ? kStaticAccStd : kMovingAccStd);
   covariance_ = sigma.cwiseAbs2().asDiagonal();
   time_ = last.t;
   status_.state = InitState::kInitialized;
   status_.static_start = is_static;
   status_.accel_scale = scale;
   status_.accel_unit = unit;
-  status_.message = std::string(is_static ? "static" : "moving") + " start, accel unit " + unit +
-                    ", gyro std " + fmt(s.gyro_std) + " rad/s over " + fmt(n) + " samples";
+  const char* kind = is_static ? "static" : (force_moving_ ? "moving (map-detected)" : "moving");
+  status_.message = std::string(kind) + " start, accel unit " + unit + ", gyro std " +
+                    fmt(s.gyro_std) + " rad/s over " + fmt(n) + " samples";
   window_.clear();
 }
 

@@ -202,4 +202,16 @@ std::vector<Eigen::Vector3f> Pipeline::mapPoints() const { return impl_->map.poi
 std::size_t Pipeline::mapSize() const { return impl_->map.size(); }
 const PipelineConfig& Pipeline::config() const { return impl_->config; }
 
+Eigen::Isometry3d Pipeline::T_imu_lidar() const {
+  const Extrinsic& e = extrinsicInUse(impl_->filter, impl_->extrinsic);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = e.R_imu_lidar;
+  T.translation() = e.p_imu_lidar;
+  return T;
+}
+
+Eigen::Matrix<double, 6, 6> Pipeline::extrinsicCovariance() const {
+  return impl_->filter.extrinsicCovariance();
+}
+
 }  // namespace pointwise_lio::core

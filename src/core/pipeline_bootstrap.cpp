@@ -7,19 +7,29 @@
 
 namespace pointwise_lio::core {
 namespace {
-constexpr int kMaxReplays = 4;                  ///< replays of the bootstrap at most
-constexpr double kConvergedVelocity = 0.05;     ///< m/s; a smaller correction ends the bootstrap
-constexpr double kMaxBootstrapSpan = 5.0;       ///< s after the start; then recording stops
-constexpr std::size_t kMaxRecordedScans = 100;  ///< e.g. no IMU data: then recording stops
+ExtrinsicModel extrinsicModel(const FilterConfig& c) {
+  ExtrinsicModel m;
+  m.rotation_std_rad = c.extrinsic_rotation_std_rad;
+  m.translation_std_m = c.extrinsic_translation_std_m;
+  m.rotation_walk = c.extrinsic_rotation_walk;
+  m.translation_walk = c.extrinsic_translation_walk;
+  return m;
+}
 }  // namespace
 
 void Pipeline::Impl::startFilter() {
   State x = initializer.state();
   x.v_world = bootstrap.v0_world;
   filter.reset(x, initializer.covariance());
+  if (config.filter.estimate_extrinsic) {
+    filter.estimateExtrinsic(extrinsic, extrinsicModel(config.filter));
+  }
   filter_time = initializer.time();
   bootstrap.start_time = filter_time;
-  if (initializer.status().static_start) {
+  // A static-looking start is checked against the first map matches too (a constant velocity
+  // is invisible to the IMU), unless it could not become a moving start anyway.
+  const bool can_move = config.init.allow_moving_start && config.init.bootstrap_max_replays > 0;
+  if (initializer.status().static_start && !can_move) {
     stopRecording();
     return;
   }
@@ -33,7 +43,8 @@ void Pipeline::Impl::record(const ImuSample& sample) {
 
 void Pipeline::Impl::record(const Scan& scan) {
   if (!bootstrap.recording) return;
-  if (bootstrap.scans.size() >= kMaxRecordedScans) return stopRecording();
+  const auto max_scans = static_cast<std::size_t>(config.init.bootstrap_max_scans);
+  if (bootstrap.scans.size() >= max_scans) return stopRecording();
   bootstrap.scans.push_back(scan);
 }
 
@@ -47,7 +58,7 @@ void Pipeline::Impl::stopRecording() {
 // Called after each IMU sample once the filter runs: the IMU-only twin follows it.
 void Pipeline::Impl::followImuOnly(const ImuSample& sample, const Eigen::Vector3d& accel) {
   if (!bootstrap.recording) return;
-  if (sample.t - bootstrap.start_time > kMaxBootstrapSpan) return stopRecording();
+  if (sample.t - bootstrap.start_time > config.init.bootstrap_max_span_s) return stopRecording();
   bootstrap.imu_only.propagate(std::max(0.0, sample.t - bootstrap.imu_only_time), noise);
   bootstrap.imu_only_time = std::max(bootstrap.imu_only_time, sample.t);
   bootstrap.imu_only.updateImu(sample.gyro_imu, accel, imu_model);
@@ -56,6 +67,8 @@ void Pipeline::Impl::followImuOnly(const ImuSample& sample, const Eigen::Vector3
 // After a scan mostly matched against the first map, the map-based position differs from the
 // IMU-only one by about dv * scan duration, dv being the error of the initial velocity guess
 // (the first map is warped by dv * t, so the match only sees the jump between scans).
+// A static start is confirmed when |dv| <= init/static_max_velocity; otherwise the sensor was
+// moving at a (near) constant velocity, and the start is redone as a moving start with v0 = dv.
 void Pipeline::Impl::checkBootstrap(const ScanReport& r) {
   if (!bootstrap.recording || r.points_fused <= r.points_mapped_only) return;
   const double duration = r.t_last - r.t_first;
@@ -64,9 +77,13 @@ void Pipeline::Impl::checkBootstrap(const ScanReport& r) {
   bootstrap.imu_only_time = std::max(bootstrap.imu_only_time, filter_time);
   const Eigen::Vector3d dv =
       (filter.state().p_world_imu - bootstrap.imu_only.state().p_world_imu) / duration;
-  if (dv.norm() < kConvergedVelocity || bootstrap.iterations >= kMaxReplays) {
+  const InitConfig& c = config.init;
+  const double limit = initializer.status().static_start ? c.static_max_velocity_m_s
+                                                         : c.bootstrap_converged_velocity_m_s;
+  if (dv.norm() <= limit || bootstrap.iterations >= c.bootstrap_max_replays) {
     return stopRecording();
   }
+  if (initializer.status().static_start) initializer.forceMovingStart();
   bootstrap.v0_world += dv;
   ++bootstrap.iterations;
   bootstrap.replay_requested = true;
@@ -78,6 +95,7 @@ std::unique_ptr<Pipeline::Impl> Pipeline::Impl::replayed(const Impl& old, bool f
   next->bootstrap.iterations = old.bootstrap.iterations;
   next->bootstrap.imu = old.bootstrap.imu;
   next->bootstrap.scans = old.bootstrap.scans;
+  if (old.initializer.movingStartForced()) next->initializer.forceMovingStart();
   for (const ImuSample& s : next->bootstrap.imu) next->acceptImu(s);
   for (const Scan& s : next->bootstrap.scans) next->acceptScan(s);
   // The replay's outputs repeat times already reported: they are dropped.

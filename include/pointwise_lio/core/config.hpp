@@ -99,7 +99,13 @@ struct FilterConfig {
   double max_residual_m = 0.5;        ///< points with a larger residual are rejected
   /// Points whose residual exceeds this many innovation standard deviations are rejected.
   double residual_gate_sigma = 4.0;
+  /// Estimate T_imu_lidar online (6 more states, starting from lidar/extrinsic_*). Needs rotation
+  /// about at least two axes to become observable.
   bool estimate_extrinsic = false;
+  double extrinsic_rotation_std_rad = 0.05;  ///< initial std of the extrinsic rotation, per axis
+  double extrinsic_translation_std_m = 0.05;  ///< initial std of the extrinsic translation
+  double extrinsic_rotation_walk = 0.0;       ///< rad/sqrt(s); 0: the extrinsic is constant
+  double extrinsic_translation_walk = 0.0;    ///< m/sqrt(s); 0: constant
 
   template <class V>
   void visit(V& v) {
@@ -111,6 +117,14 @@ struct FilterConfig {
     v("max_residual", max_residual_m, "m", "larger point-to-plane residuals are rejected");
     v("residual_gate_sigma", residual_gate_sigma, "", "reject residuals beyond this many sigma");
     v("estimate_extrinsic", estimate_extrinsic, "", "estimate T_imu_lidar online");
+    v("extrinsic_rotation_std", extrinsic_rotation_std_rad, "rad",
+      "initial std of the estimated extrinsic rotation");
+    v("extrinsic_translation_std", extrinsic_translation_std_m, "m",
+      "initial std of the estimated extrinsic translation");
+    v("extrinsic_rotation_walk", extrinsic_rotation_walk, "rad/sqrt(s)",
+      "random walk of the estimated extrinsic rotation (0: constant)");
+    v("extrinsic_translation_walk", extrinsic_translation_walk, "m/sqrt(s)",
+      "random walk of the estimated extrinsic translation (0: constant)");
   }
   void validate() const;
 };
@@ -134,6 +148,26 @@ struct InitConfig {
   double max_static_gyro_std = 0.05;   ///< rad/s; above it the start counts as moving
   double max_static_accel_std = 0.5;   ///< m/s^2
   bool allow_moving_start = true;      ///< initialise from a moving start instead of failing
+  int min_samples = 10;                ///< IMU samples needed in the window at least
+  /// Accel unit detection / check: the mean specific force must be within this fraction of
+  /// 1 g (or of imu/gravity m/s^2).
+  double accel_unit_tolerance = 0.4;
+  double static_rotation_std_rad = 0.01;    ///< initial tilt std of a static start, per axis
+  double static_velocity_std_m_s = 0.01;    ///< initial velocity std of a static start
+  double accel_bias_std_m_s2 = 0.05;        ///< initial accel bias std (both starts)
+  // Initial std of a moving start (a static start's come from the window's statistics).
+  double moving_rotation_std_rad = 0.2;     ///< per axis
+  double moving_velocity_std_m_s = 1.0;     ///< per axis
+  double moving_gyro_bias_std_rad_s = 0.02;
+  double moving_gravity_std_m_s2 = 0.5;     ///< gravity left free so the map can align it
+  // Moving-start bootstrap (docs/ESTIMATOR.md): initial velocity from the first map matches.
+  int bootstrap_max_replays = 4;              ///< replays of the start at most
+  double bootstrap_converged_velocity_m_s = 0.05;  ///< a smaller correction ends the bootstrap
+  double bootstrap_max_span_s = 5.0;          ///< inputs kept at most this long after the start
+  int bootstrap_max_scans = 100;              ///< and at most this many scans
+  /// A start the IMU took as static, whose first map matches show a velocity above this, is
+  /// re-initialised as a moving start (a constant-velocity start looks static to the IMU).
+  double static_max_velocity_m_s = 0.03;
 
   template <class V>
   void visit(V& v) {
@@ -141,6 +175,24 @@ struct InitConfig {
     v("max_static_gyro_std", max_static_gyro_std, "rad/s", "gyro std limit of a static start");
     v("max_static_accel_std", max_static_accel_std, "m/s^2", "accel std limit of a static start");
     v("allow_moving_start", allow_moving_start, "", "initialise while moving");
+    v("min_samples", min_samples, "", "IMU samples needed for initialisation at least");
+    v("accel_unit_tolerance", accel_unit_tolerance, "",
+      "allowed relative deviation of the mean specific force from gravity");
+    v("static_rotation_std", static_rotation_std_rad, "rad", "initial rotation std, static start");
+    v("static_velocity_std", static_velocity_std_m_s, "m/s", "initial velocity std, static start");
+    v("accel_bias_std", accel_bias_std_m_s2, "m/s^2", "initial accel bias std");
+    v("moving_rotation_std", moving_rotation_std_rad, "rad", "initial rotation std, moving start");
+    v("moving_velocity_std", moving_velocity_std_m_s, "m/s", "initial velocity std, moving start");
+    v("moving_gyro_bias_std", moving_gyro_bias_std_rad_s, "rad/s",
+      "initial gyro bias std, moving start");
+    v("moving_gravity_std", moving_gravity_std_m_s2, "m/s^2", "initial gravity std, moving start");
+    v("bootstrap_max_replays", bootstrap_max_replays, "", "moving-start replays at most");
+    v("bootstrap_converged_velocity", bootstrap_converged_velocity_m_s, "m/s",
+      "velocity correction that ends the moving-start bootstrap");
+    v("bootstrap_max_span", bootstrap_max_span_s, "s", "inputs kept for the bootstrap at most");
+    v("bootstrap_max_scans", bootstrap_max_scans, "", "scans kept for the bootstrap at most");
+    v("static_max_velocity", static_max_velocity_m_s, "m/s",
+      "map-measured velocity above which a static-looking start is treated as moving");
   }
   void validate() const;
 };

@@ -14,9 +14,11 @@
 
 namespace pointwise_lio::core {
 
-/// Decides the unit of raw accelerometer readings from the norm of their mean at (near) rest.
-/// Returns false (and leaves the outputs) when the norm fits neither unit.
-bool detectAccelUnit(double mean_norm, double gravity_m_s2, std::string& unit, double& scale);
+/// Decides the unit of raw accelerometer readings from the norm of their mean at (near) rest:
+/// within +-tolerance of 1 (g) or of gravity_m_s2 (m/s^2). Returns false (and leaves the
+/// outputs) when the norm fits neither unit.
+bool detectAccelUnit(double mean_norm, double gravity_m_s2, std::string& unit, double& scale,
+                     double tolerance = 0.4);
 
 /// R_world_imu with R * f_imu parallel to +z and zero yaw (f_imu: specific force at rest).
 Eigen::Matrix3d gravityAlignedRotation(const Eigen::Vector3d& f_imu);
@@ -32,7 +34,12 @@ class Initializer {
   const State& state() const { return state_; }
   const StateCovariance& covariance() const { return covariance_; }
   double time() const { return time_; }
+  /// Clears the window and status (a forced moving start stays forced).
   void reset();
+  /// Treats the next initialisation as a moving start whatever the IMU statistics say: the
+  /// map showed motion that the IMU cannot see (constant velocity).
+  void forceMovingStart() { force_moving_ = true; }
+  bool movingStartForced() const { return force_moving_; }
 
  private:
   void tryInitialize();
@@ -45,6 +52,7 @@ class Initializer {
   State state_;
   StateCovariance covariance_ = StateCovariance::Identity();
   double time_ = 0.0;
+  bool force_moving_ = false;
 };
 
 }  // namespace pointwise_lio::core

@@ -110,6 +110,10 @@ class Pipeline {
   std::vector<Eigen::Vector3f> mapPoints() const;  ///< live local-map points, world frame
   std::size_t mapSize() const;
   const PipelineConfig& config() const;
+  /// T_imu_lidar in use: the online estimate with filter/estimate_extrinsic, else the configured.
+  Eigen::Isometry3d T_imu_lidar() const;
+  /// Covariance of [rotation (rad, LiDAR frame), translation (m)] of that estimate (0 if fixed).
+  Eigen::Matrix<double, 6, 6> extrinsicCovariance() const;
 
  private:
   struct Impl;

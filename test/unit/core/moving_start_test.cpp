@@ -1,0 +1,118 @@
+// Slow, steady moving start: the IMU statistics of a start at ~0.7 m/s with little rotation pass
+// as static, so the pipeline checks every static-looking start against its first map matches
+// and redoes it as a moving start when the map shows motion. A true static start stays static.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "pointwise_lio/core/pipeline.hpp"
+#include "synthetic_world.hpp"
+
+namespace pointwise_lio::core {
+namespace {
+
+PipelineConfig testConfig() {
+  PipelineConfig c;
+  c.lidar.extrinsic_translation = {0.0, 0.0, 0.1};
+  c.imu.gyro_noise_rad_s = 0.005;
+  c.imu.accel_noise_m_s2 = 0.05;
+  return c;
+}
+
+struct StartResult {
+  InitStatus status;
+  double settled = 0.0;  ///< max position error relative to the pose 0.5 s after the start (m)
+  double final_error = 0.0;
+};
+
+// Position relative to the first odometry, in its frame, against the same for the truth.
+StartResult runStart(const test::SyntheticConfig& sc, const PipelineConfig& pc) {
+  const std::vector<ImuSample> imu = test::makeImu(sc);
+  const std::vector<Scan> scans = test::makeScans(sc);
+  Pipeline pipeline(pc);
+  std::vector<Odometry> odometry;
+  std::size_t next_scan = 0;
+  auto keep = [&](ProcessOutput&& out) {
+    odometry.insert(odometry.end(), out.odometry.begin(), out.odometry.end());
+  };
+  for (const ImuSample& s : imu) {
+    pipeline.addImu(s);
+    while (next_scan < scans.size() && scans[next_scan].stamp + sc.scan_period_s <= s.t) {
+      pipeline.addScan(scans[next_scan++]);
+    }
+    keep(pipeline.process());
+  }
+  keep(pipeline.flush());
+  StartResult r;
+  r.status = pipeline.initStatus();
+  if (odometry.empty()) return {r.status, 1e9, 1e9};
+  // Reference: the first odometry 0.5 s after the start (what the pipeline reported before a
+  // replay of the start is not corrected afterwards, docs/ESTIMATOR.md).
+  const double t_ref = odometry.front().t + 0.5;
+  const Odometry& first = *std::find_if(odometry.begin(), odometry.end(),
+                                        [t_ref](const Odometry& o) { return o.t >= t_ref; });
+  const test::Pose gt0 = test::truePose(sc, first.t - sc.t0);
+  const Eigen::Matrix3d R_est0 = first.q_world_imu.toRotationMatrix();
+  for (const Odometry& o : odometry) {
+    if (o.t < first.t) continue;
+    const test::Pose gt = test::truePose(sc, o.t - sc.t0);
+    const Eigen::Vector3d d_gt = gt0.R_world_imu.transpose() * (gt.p_world_imu - gt0.p_world_imu);
+    const Eigen::Vector3d d_est = R_est0.transpose() * (o.p_world_imu - first.p_world_imu);
+    r.final_error = (d_gt - d_est).norm();
+    r.settled = std::max(r.settled, r.final_error);
+  }
+  return r;
+}
+
+test::SyntheticConfig slowStart(unsigned seed) {
+  test::SyntheticConfig sc;
+  sc.static_s = -2.0;     // already moving at the first sample
+  sc.motion_scale = 1.0;  // ~0.7 m/s, gyro std ~0.03 rad/s: passes the static thresholds
+  sc.duration_s = 6.0;
+  sc.gyro_noise = 0.005;
+  sc.accel_noise = 0.05;
+  sc.seed = seed;
+  return sc;
+}
+
+TEST(MovingStart, SlowSteadyStartIsDetectedFromTheMapAndConverges) {
+  for (const unsigned seed : {7u, 3u}) {
+    const StartResult r = runStart(slowStart(seed), testConfig());
+    std::printf("[figures] slow moving start seed %u: %s; settled %.4f m, final %.4f m\n", seed,
+                r.status.message.c_str(), r.settled, r.final_error);
+    EXPECT_FALSE(r.status.static_start) << r.status.message;
+    EXPECT_LT(r.settled, 0.05) << "seed " << seed;
+    EXPECT_LT(r.final_error, 0.04) << "seed " << seed;
+  }
+}
+
+TEST(MovingStart, WithoutTheMapCheckTheSlowStartPassesAsStaticAndDrifts) {
+  PipelineConfig pc = testConfig();
+  pc.init.bootstrap_max_replays = 0;  // no replay: the behaviour before the check
+  const StartResult r = runStart(slowStart(7u), pc);
+  std::printf("[figures] slow moving start, no map check: %s; final %.4f m\n",
+              r.status.message.c_str(), r.final_error);
+  EXPECT_TRUE(r.status.static_start);
+  EXPECT_GT(r.final_error, 0.2);
+}
+
+TEST(MovingStart, TrueStaticStartStaysStatic) {
+  test::SyntheticConfig sc;
+  sc.static_s = 1.0;
+  sc.duration_s = 4.0;
+  sc.gyro_noise = 0.005;
+  sc.accel_noise = 0.05;
+  const StartResult r = runStart(sc, testConfig());
+  PipelineConfig no_check = testConfig();
+  no_check.init.bootstrap_max_replays = 0;
+  const StartResult unchecked = runStart(sc, no_check);
+  std::printf("[figures] static start: %s; final %.4f m (without the check %.4f m)\n",
+              r.status.message.c_str(), r.final_error, unchecked.final_error);
+  EXPECT_TRUE(r.status.static_start) << r.status.message;
+  EXPECT_EQ(r.final_error, unchecked.final_error);  // confirmed static: nothing replayed
+  EXPECT_LT(r.final_error, 0.05);
+}
+
+}  // namespace
+}  // namespace pointwise_lio::core
