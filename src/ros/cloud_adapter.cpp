@@ -149,6 +149,7 @@ CloudResult CloudAdapter::convert(const sensor_msgs::PointCloud2& msg, double st
   const double header_s = msg.header.stamp.toSec();
   const double stamp = std::isfinite(stamp_override_s) ? stamp_override_s : header_s;
   result.scan.stamp = stamp;
+  result.frame_id = msg.header.frame_id;
   RawPoints raw = readPoints(msg, layout, result.dropped_invalid);
   if (raw.points.empty()) {
     result.error = "all " + std::to_string(result.points_in) + " points are NaN, Inf or zero";

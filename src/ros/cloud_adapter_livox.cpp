@@ -29,6 +29,7 @@ CloudResult CloudAdapter::convertLivox(const std::uint8_t* data, std::size_t siz
   const double header_s = livox.header.stamp.toSec();
   const double stamp = std::isfinite(stamp_override_s) ? stamp_override_s : header_s;
   result.scan.stamp = stamp;
+  result.frame_id = livox.header.frame_id;
   // Point time = timebase + offset_time; a driver leaving timebase 0 gets the header stamp.
   // With a stamp override (arrival time) and cloud/stamp: end, the last point gets the stamp.
   double base = (livox.timebase > 0 ? 1e-9 * livox.timebase : header_s) +

@@ -5,8 +5,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <initializer_list>
 #include <sstream>
@@ -179,6 +181,59 @@ void TumStreamWriter::commit() {
   const int fd = fd_;
   fd_ = -1;  // publishTemporary closes it (and removes the temporary file on failure)
   publishTemporary(fd, tmp_path_, path_);
+}
+
+TrajectorySpool::TrajectorySpool(const std::string& dir) : dir_(dir) {
+  if (dir_.empty()) {
+    const char* tmp = std::getenv("TMPDIR");
+    dir_ = tmp && *tmp ? tmp : "/tmp";
+  }
+  std::string name;
+  fd_ = createTemporary(dir_ + "/.pointwise_lio_trajectory", name);
+  ::unlink(name.c_str());  // anonymous from now on: freed on close, even after SIGKILL
+  buffer_.reserve(kBufferBytes);
+}
+
+TrajectorySpool::~TrajectorySpool() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void TrajectorySpool::add(const TumPose& pose) {
+  const std::string line = tumLine(pose);
+  buffer_ += line;
+  bytes_ += line.size();
+  ++lines_;
+  if (buffer_.size() >= kBufferBytes) flush();
+}
+
+void TrajectorySpool::flush() {
+  writeAll(fd_, buffer_.data(), buffer_.size(), dir_ + " (trajectory spool)");
+  buffer_.clear();
+}
+
+void TrajectorySpool::copyTo(const std::string& path, std::uint64_t bytes) const {
+  std::string tmp;
+  const int out = createTemporary(path, tmp);
+  try {
+    std::vector<char> chunk(kBufferBytes);
+    for (std::uint64_t offset = 0; offset < bytes;) {
+      const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(
+          chunk.size(), bytes - offset));
+      const ssize_t n = ::pread(fd_, chunk.data(), want, static_cast<off_t>(offset));
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        if (n == 0) errno = EIO;  // shorter than flushed: cannot happen unless truncated
+        fail("cannot read the trajectory spool in", dir_);
+      }
+      writeAll(out, chunk.data(), static_cast<std::size_t>(n), tmp);
+      offset += static_cast<std::uint64_t>(n);
+    }
+  } catch (...) {
+    ::close(out);
+    ::unlink(tmp.c_str());
+    throw;
+  }
+  publishTemporary(out, tmp, path);
 }
 
 void writeTextFile(const std::string& path, const std::string& content) {

@@ -135,6 +135,7 @@ void loadConfigs(ParamTree& tree, core::PipelineConfig& pipeline, InputConfig& i
   loadParams(tree, pipeline);
   loadParams(tree, input);
   applyExtrinsicRotation(tree, pipeline.lidar);
+  loadParams(tree, input.extrinsic, "lidar/");
   input.validate();
   // The preset fills the ranges not given explicitly; it is recorded in the tree as their
   // origin, so the start-up listing says where the values came from.

@@ -16,19 +16,43 @@ double steadySecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+InputMonitorConfig monitorConfig(const NodeConfig& node, const InputConfig& input) {
+  InputMonitorConfig config;
+  config.imu_topic = input.imu_topic;
+  config.lidar_topic = input.lidar_topic;
+  config.imu_frame = node.imu_frame;
+  config.lidar_frame = node.lidar_frame;
+  config.check_frames = node.check_frames;
+  config.clock_jump_back_s = node.clock_jump_back_s;
+  config.imu_gap_warn_s = node.imu_gap_warn_s;
+  config.imu_gap_reset_s = node.imu_gap_reset_s;
+  config.imu_rate_drop = node.imu_rate_drop;
+  config.clock_mismatch_s = input.clock_mismatch_s;
+  return config;
+}
+
 }  // namespace
 
 LioNode::LioNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : nh_(std::move(nh)), pnh_(std::move(pnh)) {
   if (!loadConfig()) return;
-  pipeline_ = std::make_unique<core::Pipeline>(pipeline_config_);
+  T_base_imu_ = config_.T_base_imu();
+  if (input_config_.extrinsic.from_tf) {
+    tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh_);
+    publish_imu_lidar_tf_ = false;  // the tree we read has it
+  } else {
+    pipeline_ = std::make_unique<core::Pipeline>(pipeline_config_);
+  }
   cloud_adapter_ = std::make_unique<CloudAdapter>(
       input_config_.cloud, pipeline_config_.lidar.min_range_m, pipeline_config_.lidar.max_range_m);
   imu_adapter_ = std::make_unique<ImuAdapter>(input_config_.imu_input);
   clock_checker_ = std::make_unique<ClockChecker>(
       input_config_.clock_mismatch_s, input_config_.imu_topic, input_config_.lidar_topic);
+  monitor_ = std::make_unique<InputMonitor>(monitorConfig(config_, input_config_));
   queue_.setLimits(config_.max_pending_imu, config_.max_pending_scans);
   path_.configure(config_.odom_frame, config_.path_max_poses, config_.path_min_spacing_m);
+  trajectory_ = newTrajectorySpool();
   setUpRos();
   worker_ = std::thread([this] { workerLoop(); });
   ok_ = true;
@@ -46,6 +70,7 @@ bool LioNode::loadConfig() {
     std::vector<ParamEntry> entries = listParams(input_config_);
     for (auto& entry : listParams(pipeline_config_)) entries.push_back(entry);
     for (auto& entry : listParams(config_, "node/")) entries.push_back(entry);
+    for (auto& entry : listParams(input_config_.extrinsic, "lidar/")) entries.push_back(entry);
     ROS_INFO_STREAM("pointwise_lio: parameters of " << pnh_.getNamespace() << ":\n"
                                                     << formatParams(entries, &tree));
     return true;
@@ -72,7 +97,7 @@ void LioNode::setUpRos() {
   if (config_.publish_tf) {
     tf_broadcaster_ = std::make_unique<tf2_ros::TransformBroadcaster>();
     static_tf_broadcaster_ = std::make_unique<tf2_ros::StaticTransformBroadcaster>();
-    publishStaticTransforms();
+    if (pipeline_) publishStaticTransforms();  // else once the extrinsic is read from TF
   }
   diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh_, pnh_);
   diagnostics_->setHardwareID("pointwise_lio");
@@ -116,6 +141,8 @@ void LioNode::shutDown() {
   diagnostics_.reset();
   tf_broadcaster_.reset();
   static_tf_broadcaster_.reset();
+  tf_listener_.reset();
+  tf_buffer_.reset();
 }
 
 // ---- Input callbacks: queue only ----
@@ -165,21 +192,46 @@ void LioNode::workerLoop() {
 
 void LioNode::processBatch(InputBatch& batch, bool final_flush) {
   std::lock_guard<std::mutex> lock(pipeline_mutex_);
-  for (const PendingImu& imu : batch.imu) feedImu(imu);
-  for (const PendingCloud& cloud : batch.clouds) feedCloud(cloud);
-  core::ProcessOutput output;
-  try {
-    output = final_flush ? pipeline_->flush() : pipeline_->process();
-  } catch (const std::exception& error) {
-    ROS_ERROR_STREAM_THROTTLE(5.0, "pointwise_lio: estimator error: " << error.what());
+  if (!ensurePipeline()) {
+    batch = InputBatch();  // nothing can be fused before the extrinsic is known
     return;
   }
-  logInitStatus();
+  // In arrival order, so that the input checks compare a scan with the IMU data of its time
+  // even when the worker fell behind and the batch spans seconds.
+  std::size_t i = 0, c = 0;
+  while (i < batch.imu.size() || c < batch.clouds.size()) {
+    const bool imu_next = c == batch.clouds.size() ||
+                          (i < batch.imu.size() &&
+                           batch.imu[i].receive_s <= batch.clouds[c].receive_s);
+    if (imu_next) feedImu(batch.imu[i++]);
+    else feedCloud(batch.clouds[c++]);
+  }
+  try {
+    const core::ProcessOutput output = final_flush ? pipeline_->flush() : pipeline_->process();
+    logInitStatus();
+    handleOutput(output, final_flush);
+  } catch (const std::exception& error) {
+    ROS_ERROR_STREAM_THROTTLE(5.0, "pointwise_lio: estimator error: " << error.what());
+  }
+  if (!pending_reset_.empty()) {
+    resetPipeline(pending_reset_);
+    pending_reset_.clear();
+  }
+  const core::InputCounters counters = pipeline_->inputCounters();
+  const InputMonitorCounters monitor = monitor_->counters();
+  stats_.update([&](NodeStatsSnapshot& s) {
+    s.pipeline = counters;
+    s.monitor = monitor;
+  });
+  batch = InputBatch();
+}
+
+void LioNode::handleOutput(const core::ProcessOutput& output, bool final_flush) {
   if (!final_flush) {
     publishOdometry(output.odometry);
   } else {
     for (const core::Odometry& estimate : output.odometry) {
-      trajectory_.push_back(toTumPose(estimate));
+      if (isFiniteOdometry(estimate)) trajectory_->add(toTumPose(estimate));
     }
   }
   for (const core::ScanReport& report : output.scans) {
@@ -196,53 +248,6 @@ void LioNode::processBatch(InputBatch& batch, bool final_flush) {
     });
     if (!final_flush) publishScan(report);
   }
-  const core::InputCounters counters = pipeline_->inputCounters();
-  stats_.update([&](NodeStatsSnapshot& s) { s.pipeline = counters; });
-  batch = InputBatch();
-}
-
-void LioNode::feedImu(const PendingImu& pending) {
-  const bool receive = input_config_.time_source == "receive";
-  const ImuResult result = imu_adapter_->convert(
-      *pending.msg, receive ? pending.receive_s : std::numeric_limits<double>::quiet_NaN());
-  if (!result.ok) {
-    stats_.update([](NodeStatsSnapshot& s) { ++s.imu_refused; });
-    ROS_WARN_STREAM_THROTTLE(5.0, "pointwise_lio: IMU message on " << input_config_.imu_topic
-                                                                   << " refused: " << result.error);
-    return;
-  }
-  clock_checker_->addImuStamp(result.sample.t);
-  pipeline_->addImu(result.sample);
-}
-
-void LioNode::feedCloud(const PendingCloud& pending) {
-  const bool receive = input_config_.time_source == "receive";
-  CloudResult result = cloud_adapter_->convert(
-      *pending.msg, receive ? pending.receive_s : std::numeric_limits<double>::quiet_NaN());
-  for (const std::string& warning : result.warnings) {
-    ROS_WARN_STREAM_THROTTLE(10.0, "pointwise_lio: cloud on " << input_config_.lidar_topic
-                                                              << ": " << warning);
-  }
-  if (!result.ok) {
-    stats_.update([&](NodeStatsSnapshot& s) {
-      ++s.clouds_refused;
-      s.last_cloud_error = result.error;
-    });
-    ROS_ERROR_STREAM_THROTTLE(5.0, "pointwise_lio: cloud on " << input_config_.lidar_topic
-                                                              << " refused: " << result.error);
-    return;
-  }
-  if (result.decision_changed) {
-    // The summary names the layout ("livox_ros_driver2/CustomMsg: per-point time from ...").
-    ROS_INFO_STREAM("pointwise_lio: cloud on " << input_config_.lidar_topic << ": "
-                                               << result.decision.summary());
-    stats_.update([&](NodeStatsSnapshot& s) { s.cloud_decision = result.decision.summary(); });
-  }
-  const ClockCheck clock = clock_checker_->addCloudStamp(result.scan.stamp);
-  if (clock.mismatch) ROS_ERROR_STREAM_THROTTLE(10.0, "pointwise_lio: " << clock.message);
-  stats_.update(
-      [&](NodeStatsSnapshot& s) { s.clock_message = clock.mismatch ? clock.message : ""; });
-  pipeline_->addScan(result.scan);
 }
 
 void LioNode::logInitStatus() {

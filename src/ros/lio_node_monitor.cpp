@@ -72,7 +72,12 @@ void LioNode::watchdog(const ros::SteadyTimerEvent& /*event*/) {
     last_resubscribe_s_ = now_s;
     subscribeCloud();
   }
-  if (diagnostics_) diagnostics_->update();
+  // Diagnostics every second of steady time: Updater::update() waits for ROS time, which stalls
+  // after a jump back (a looped bag with --clock).
+  if (diagnostics_ && now_s - last_diagnostics_s_ >= 0.95) {
+    last_diagnostics_s_ = now_s;
+    diagnostics_->force_update();
+  }
 }
 
 void LioNode::warnIfSilent(const char* type_name, const std::vector<std::string>& types,
@@ -106,7 +111,8 @@ void LioNode::diagnoseInputs(diagnostic_updater::DiagnosticStatusWrapper& status
     status.summary(DiagnosticStatus::WARN, imu_silent_s > config_.input_timeout_s
                                                ? "no IMU data on " + input_config_.imu_topic
                                                : "no cloud on " + input_config_.lidar_topic);
-  } else if (s.clouds_refused > 0 || s.imu_refused > 0 || imu_dropped + scans_dropped > 0) {
+  } else if (s.clouds_refused > 0 || s.imu_refused > 0 || imu_dropped + scans_dropped > 0 ||
+             s.monitor.imu_backwards + s.monitor.scans_backwards + s.monitor.scans_off_clock > 0) {
     status.summary(DiagnosticStatus::WARN, "some input was refused or dropped (see values)");
   } else {
     status.summary(DiagnosticStatus::OK, "receiving IMU and clouds");
@@ -129,6 +135,18 @@ void LioNode::diagnoseInputs(diagnostic_updater::DiagnosticStatusWrapper& status
   status.add("points dropped invalid", s.pipeline.points_dropped_invalid);
   status.add("point times", s.cloud_decision);
   status.add("clock", s.clock_message.empty() ? "IMU and LiDAR stamps agree" : s.clock_message);
+  const InputMonitorCounters& m = s.monitor;
+  status.addf("IMU rate from stamps (Hz)", "%.1f", m.imu_rate_hz);
+  status.addf("IMU nominal rate (Hz)", "%.1f", m.imu_nominal_rate_hz);
+  status.add("IMU rate drops", m.imu_rate_drops);
+  status.addf("largest IMU gap (s)", "%.3f", m.largest_imu_gap_s);
+  status.add("IMU gaps (warned)", m.imu_gaps);
+  status.add("IMU gaps (reset)", m.imu_gap_resets);
+  status.add("IMU stamps going back (dropped)", m.imu_backwards);
+  status.add("scan stamps going back (dropped)", m.scans_backwards);
+  status.add("scans off the IMU clock (dropped)", m.scans_off_clock);
+  status.add("clock jumps back (reset)", m.clock_jumps);
+  status.add("frames", m.frames.empty() ? "as configured" : m.frames);
 }
 
 void LioNode::diagnoseEstimator(diagnostic_updater::DiagnosticStatusWrapper& status) {
@@ -136,6 +154,9 @@ void LioNode::diagnoseEstimator(diagnostic_updater::DiagnosticStatusWrapper& sta
   using diagnostic_msgs::DiagnosticStatus;
   if (s.init_failed) {
     status.summary(DiagnosticStatus::ERROR, "initialisation failed: " + s.init_message);
+  } else if (!s.initialized && s.resets > 0) {
+    status.summary(DiagnosticStatus::WARN, "re-initialising after a reset (" +
+                                               s.last_reset_reason + "): " + s.init_message);
   } else if (!s.initialized) {
     status.summary(DiagnosticStatus::WARN, "initialising: " + s.init_message);
   } else if (s.scans_processed > 0 && s.last_points_fused == 0) {
@@ -144,6 +165,9 @@ void LioNode::diagnoseEstimator(diagnostic_updater::DiagnosticStatusWrapper& sta
     status.summary(DiagnosticStatus::OK, "tracking");
   }
   status.add("initialisation", s.init_message);
+  status.add("resets", s.resets);
+  status.add("last reset reason", s.last_reset_reason);
+  status.add("odometry not published (non-finite)", s.odometry_non_finite);
   status.add("scans processed", s.scans_processed);
   status.add("saturated gyro channel-samples", s.saturated_gyro_channels);
   status.add("saturated accel channel-samples", s.saturated_accel_channels);

@@ -1,6 +1,9 @@
 // The node's master-free parts: input queue, path builder and message conversions.
 #include <sensor_msgs/point_cloud2_iterator.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "pointwise_lio/ros/lio_node.hpp"
 
 namespace pointwise_lio::ros1 {
@@ -201,11 +204,14 @@ sensor_msgs::PointCloud2 toCloudMsg(const std::vector<Eigen::Vector3f>& points,
   modifier.setPointCloud2Fields(3, "x", 1, sensor_msgs::PointField::FLOAT32, "y", 1,
                                 sensor_msgs::PointField::FLOAT32, "z", 1,
                                 sensor_msgs::PointField::FLOAT32);
-  modifier.resize(points.size());
+  const std::size_t finite = static_cast<std::size_t>(std::count_if(
+      points.begin(), points.end(), [](const Eigen::Vector3f& p) { return p.allFinite(); }));
+  modifier.resize(finite);
   sensor_msgs::PointCloud2Iterator<float> x(msg, "x");
   sensor_msgs::PointCloud2Iterator<float> y(msg, "y");
   sensor_msgs::PointCloud2Iterator<float> z(msg, "z");
   for (const Eigen::Vector3f& p : points) {
+    if (!p.allFinite()) continue;  // never publish NaN
     *x = p.x();
     *y = p.y();
     *z = p.z();
@@ -214,9 +220,16 @@ sensor_msgs::PointCloud2 toCloudMsg(const std::vector<Eigen::Vector3f>& points,
     ++z;
   }
   msg.height = 1;
-  msg.width = static_cast<std::uint32_t>(points.size());
+  msg.width = static_cast<std::uint32_t>(finite);
   msg.is_dense = true;
   return msg;
+}
+
+bool isFiniteOdometry(const core::Odometry& o) {
+  return std::isfinite(o.t) && o.q_world_imu.coeffs().allFinite() &&
+         o.q_world_imu.norm() > 0.5 && o.p_world_imu.allFinite() && o.v_world.allFinite() &&
+         o.omega_imu.allFinite() && o.pose_covariance.allFinite() &&
+         o.twist_covariance.allFinite();
 }
 
 std::string resolveOutputPath(const std::string& path, const std::string& output_dir,

@@ -17,7 +17,7 @@ geometry_msgs::PoseStamped toPoseStamped(const nav_msgs::Odometry& odometry) {
 void LioNode::publishOdometry(const std::vector<core::Odometry>& odometry) {
   const double min_period_s =
       config_.odometry_max_rate_hz > 0.0 ? 1.0 / config_.odometry_max_rate_hz : 0.0;
-  const Eigen::Isometry3d T_base_imu = config_.T_base_imu();
+  const Eigen::Isometry3d& T_base_imu = T_base_imu_;
   const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
   for (const core::Odometry& estimate : odometry) {
     // The cap keeps every estimate at most min_period_s apart (a small tolerance lets a jittery
@@ -27,8 +27,14 @@ void LioNode::publishOdometry(const std::vector<core::Odometry>& odometry) {
       continue;
     }
     if (estimate.t <= last_odometry_published_t_) continue;  // never publish time going back
+    if (!isFiniteOdometry(estimate)) {  // never publish NaN: reset instead
+      stats_.update([](NodeStatsSnapshot& s) { ++s.odometry_non_finite; });
+      pending_reset_ = "the estimator produced a non-finite state at t = " +
+                       std::to_string(estimate.t) + " s";
+      return;
+    }
     last_odometry_published_t_ = estimate.t;
-    trajectory_.push_back(toTumPose(estimate));
+    trajectory_->add(toTumPose(estimate));
     const nav_msgs::Odometry msg = toOdometryMsg(estimate, T_base_imu, config_);
     odometry_pub_.publish(msg);
     if (tf_broadcaster_) {
@@ -62,7 +68,7 @@ void LioNode::publishMapIfDue(bool force) {
   ros::Time stamp;
   {
     std::lock_guard<std::mutex> lock(pipeline_mutex_);
-    if (!pipeline_->hasOdometry()) return;
+    if (!pipeline_ || !pipeline_->hasOdometry()) return;
     points = pipeline_->mapPoints();
     stamp = ros::Time(pipeline_->latestOdometry().t);
   }
@@ -77,10 +83,14 @@ void LioNode::publishStaticTransforms() {
   // Static transforms hold for all times; stamp them now (sim time may still be 0 here).
   const ros::Time stamp = ros::Time::now();
   std::vector<geometry_msgs::TransformStamped> transforms;
-  transforms.push_back(
-      toTransformMsg(config_.T_base_imu(), config_.base_frame, config_.imu_frame, stamp));
-  transforms.push_back(toTransformMsg(T_imu_lidar, config_.imu_frame, config_.lidar_frame, stamp));
-  static_tf_broadcaster_->sendTransform(transforms);
+  if (publish_base_imu_tf_) {
+    transforms.push_back(toTransformMsg(T_base_imu_, config_.base_frame, config_.imu_frame, stamp));
+  }
+  if (publish_imu_lidar_tf_) {
+    transforms.push_back(
+        toTransformMsg(T_imu_lidar, config_.imu_frame, config_.lidar_frame, stamp));
+  }
+  if (!transforms.empty()) static_tf_broadcaster_->sendTransform(transforms);
 }
 
 }  // namespace pointwise_lio::ros1

@@ -1,6 +1,7 @@
 // LioNode services (save_map, save_trajectory, reset) and saving on shutdown. The data is copied
 // under pipeline_mutex_ and written outside it, atomically (file_io.hpp).
 #include "pointwise_lio/ros/file_io.hpp"
+#include "pointwise_lio/ros/imu_adapter.hpp"
 #include "pointwise_lio/ros/lio_node.hpp"
 
 namespace pointwise_lio::ros1 {
@@ -40,19 +41,30 @@ SaveResult LioNode::saveMap(const std::string& requested_path) {
   std::vector<Eigen::Vector3f> points;
   {
     std::lock_guard<std::mutex> lock(pipeline_mutex_);
-    if (!path.empty()) points = pipeline_->mapPoints();
+    if (!path.empty() && pipeline_) points = pipeline_->mapPoints();
   }
   return writeFile(path, "map points", points.size(), [&] { writePcd(path, points); });
 }
 
 SaveResult LioNode::saveTrajectory(const std::string& requested_path) {
   const std::string path = resolveOutputPath(requested_path, config_.output_dir, "trajectory.tum");
-  std::vector<TumPose> poses;
+  // Only the spool's size is taken under the lock; the copy runs outside it, while the worker
+  // goes on appending beyond that size.
+  std::shared_ptr<TrajectorySpool> spool;
+  std::uint64_t bytes = 0;
+  std::size_t lines = 0;
   {
     std::lock_guard<std::mutex> lock(pipeline_mutex_);
-    if (!path.empty()) poses = trajectory_;
+    spool = trajectory_;
+    try {
+      spool->flush();
+    } catch (const std::exception& error) {
+      return {false, std::string("could not save the poses: ") + error.what(), path};
+    }
+    bytes = spool->bytes();
+    lines = spool->lines();
   }
-  return writeFile(path, "poses", poses.size(), [&] { writeTum(path, poses); });
+  return writeFile(path, "poses", lines, [&] { spool->copyTo(path, bytes); });
 }
 
 bool LioNode::saveMapService(SaveMap::Request& req, SaveMap::Response& res) {
@@ -79,18 +91,62 @@ bool LioNode::resetService(std_srvs::Trigger::Request& /*req*/, std_srvs::Trigge
   std::size_t poses = 0;
   {
     std::lock_guard<std::mutex> lock(pipeline_mutex_);
-    pipeline_->reset();
-    poses = trajectory_.size();
-    trajectory_.clear();
-    path_.clear();
-    last_odometry_published_t_ = -1.0;
-    last_init_state_ = -1;
+    poses = trajectory_->lines();
+    clearState();
   }
   res.success = true;
   res.message = "estimator, map, path and trajectory cleared (" + std::to_string(poses) +
                 " poses dropped); re-initialising from the next IMU data";
   ROS_WARN_STREAM("pointwise_lio: reset: " << res.message);
   return true;
+}
+
+void LioNode::clearState() {
+  if (pipeline_) pipeline_->reset();
+  trajectory_ = newTrajectorySpool();
+  path_.clear();
+  last_odometry_published_t_ = -1.0;
+  last_init_state_ = -1;
+  clock_checker_ = std::make_unique<ClockChecker>(
+      input_config_.clock_mismatch_s, input_config_.imu_topic, input_config_.lidar_topic);
+  monitor_->restart();
+}
+
+void LioNode::resetPipeline(const std::string& reason) {
+  std::string saved;
+  const std::size_t number = stats_.get().resets + 1;
+  if (!config_.output_dir.empty() && trajectory_->lines() > 0) {
+    // Nothing is lost: the segment before the reset is kept next to the shutdown files.
+    const std::string stem = config_.output_dir + "/before_reset_" + std::to_string(number);
+    try {
+      trajectory_->flush();
+      trajectory_->copyTo(stem + "_trajectory.tum", trajectory_->bytes());
+      writePcd(stem + "_map.pcd", pipeline_->mapPoints());
+      saved = "; map and trajectory so far saved as " + stem + "_{map.pcd,trajectory.tum}";
+    } catch (const std::exception& error) {
+      saved = std::string("; could not save the segment before the reset: ") + error.what();
+    }
+  }
+  clearState();
+  stats_.update([&](NodeStatsSnapshot& s) {
+    ++s.resets;
+    s.last_reset_reason = reason;
+  });
+  ROS_WARN_STREAM("pointwise_lio: reset #" << number << " of the estimator: " << reason << saved
+                                           << "; re-initialising from the next IMU data");
+}
+
+std::shared_ptr<TrajectorySpool> LioNode::newTrajectorySpool() const {
+  if (!config_.output_dir.empty()) {
+    try {
+      makeDirectories(config_.output_dir);
+      return std::make_shared<TrajectorySpool>(config_.output_dir);
+    } catch (const std::exception& error) {
+      ROS_WARN_STREAM("pointwise_lio: node/output_dir: " << error.what()
+                                                         << "; spooling the trajectory to /tmp");
+    }
+  }
+  return std::make_shared<TrajectorySpool>("");
 }
 
 void LioNode::saveOnShutdown() {

@@ -24,8 +24,7 @@ struct LivoxScan {
 };
 
 /// parseCustomMsg() into the old struct.
-inline std::string parseLivoxCustomMsg(const std::uint8_t* data, std::size_t size,
-                                       LivoxScan& out) {
+inline std::string parseLivoxCustomMsg(const std::uint8_t* data, std::size_t size, LivoxScan& out) {
   livox2::CustomMsg msg;
   const std::string error = parseCustomMsg(data, size, msg);
   out = LivoxScan{};

@@ -18,6 +18,7 @@
 
 #include "pointwise_lio/core/pipeline.hpp"
 #include "pointwise_lio/ros/cloud_adapter.hpp"
+#include "pointwise_lio/ros/extrinsic_tf.hpp"
 #include "pointwise_lio/ros/file_io.hpp"
 #include "pointwise_lio/ros/imu_adapter.hpp"
 #include "pointwise_lio/ros/input_config.hpp"
@@ -31,7 +32,7 @@ struct OfflineRunner::Impl {
   ParamTree tree;
   core::PipelineConfig pipeline_config;
   InputConfig input;
-  NodeConfig node;  // loaded so that a node YAML's node/ keys are known; unused here
+  NodeConfig node;  // a node YAML's node/ keys; the runner uses only imu_frame / lidar_frame
 
   // Run state.
   RunnerStats stats;
@@ -42,6 +43,7 @@ struct OfflineRunner::Impl {
   void note(const std::string& warning);
   void noteClock(const ClockCheck& check);
   void checkTopics(rosbag::Bag& bag);
+  void extrinsicFromBag(rosbag::Bag& bag);
   void collect(const core::ProcessOutput& out);
   void onImu(const rosbag::MessageInstance& m, ImuAdapter& imu, ClockChecker& clock,
              core::Pipeline& pipeline);
@@ -106,8 +108,10 @@ namespace {
 
 std::vector<ParamEntry> allEntries(const core::PipelineConfig& pipeline, const InputConfig& input) {
   std::vector<ParamEntry> entries = listParams(pipeline);
-  const std::vector<ParamEntry> more = listParams(input);
-  entries.insert(entries.end(), more.begin(), more.end());
+  for (const std::vector<ParamEntry>& more :
+       {listParams(input), listParams(input.extrinsic, "lidar/")}) {
+    entries.insert(entries.end(), more.begin(), more.end());
+  }
   return entries;
 }
 
@@ -159,6 +163,27 @@ void OfflineRunner::Impl::checkTopics(rosbag::Bag& bag) {
           [](const std::string& type) { return type == "sensor_msgs/Imu"; }, "sensor_msgs/Imu");
   require("lidar_topic", input.lidar_topic, &CloudAdapter::isSupportedDatatype,
           "sensor_msgs/PointCloud2 or a Livox CustomMsg");
+}
+
+// lidar/extrinsic_from_tf: T_imu_lidar = node/imu_frame <- node/lidar_frame from the bag's
+// /tf_static, as the node reads it from the live /tf_static.
+void OfflineRunner::Impl::extrinsicFromBag(rosbag::Bag& bag) {
+  tf2::BufferCore buffer;
+  const std::size_t transforms = loadStaticTf(bag, buffer);
+  const ExtrinsicLookup lookup = lookupExtrinsic(buffer, node.imu_frame, node.lidar_frame);
+  if (!lookup.ok) {
+    throw std::runtime_error(
+        "lidar/extrinsic_from_tf is set but " + options.bag_path + " (" +
+        std::to_string(transforms) + " transforms on /tf_static) has no " + node.imu_frame +
+        " <- " + node.lidar_frame + ": " + lookup.error +
+        "; set node/imu_frame and node/lidar_frame to its frames, or give lidar/extrinsic_* "
+        "with lidar/extrinsic_from_tf=false");
+  }
+  setExtrinsic(pipeline_config.lidar, lookup.T_imu_lidar);
+  if (!options.quiet) {
+    std::cerr << "T_imu_lidar from /tf_static " << node.imu_frame << " <- " << node.lidar_frame
+              << ": " << describeTransform(lookup.T_imu_lidar) << "\n";
+  }
 }
 
 void OfflineRunner::Impl::collect(const core::ProcessOutput& out) {
@@ -243,6 +268,7 @@ RunnerStats OfflineRunner::run() {
     throw std::runtime_error("cannot open bag '" + s.options.bag_path + "': " + e.what());
   }
   s.checkTopics(bag);
+  if (s.input.extrinsic.from_tf) s.extrinsicFromBag(bag);
   makeDirectories(s.options.output_dir);
   s.tum = std::make_unique<TumStreamWriter>(s.options.output_dir + "/trajectory.tum");
   const auto wall_start = std::chrono::steady_clock::now();

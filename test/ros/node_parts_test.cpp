@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
 
+#include <limits>
+
 #include "pointwise_lio/core/config.hpp"
 #include "pointwise_lio/ros/lio_node.hpp"
 #include "pointwise_lio/ros/node_config.hpp"
@@ -165,6 +167,36 @@ TEST(CloudMsg, HoldsThePoints) {
   EXPECT_FLOAT_EQ(*y, 2.0f);
   ++y;
   EXPECT_FLOAT_EQ(*y, 5.5f);
+}
+
+// The publishers never carry NaN: non-finite map / scan points are left out, and a non-finite
+// estimate is recognised (the node resets instead of publishing it).
+TEST(CloudMsg, NonFinitePointsAreLeftOut) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  const std::vector<Eigen::Vector3f> points = {{1, 2, 3}, {nan, 0, 0}, {0, inf, 0}, {7, 8, 9}};
+  const sensor_msgs::PointCloud2 msg = toCloudMsg(points, "odom", ros::Time(3.0));
+  ASSERT_EQ(msg.width, 2u);
+  EXPECT_EQ(msg.data.size(), 2u * msg.point_step);
+  sensor_msgs::PointCloud2ConstIterator<float> x(msg, "x");
+  EXPECT_FLOAT_EQ(*x, 1.0f);
+  ++x;
+  EXPECT_FLOAT_EQ(*x, 7.0f);
+}
+
+TEST(OdometryMsg, NonFiniteEstimatesAreRecognised) {
+  core::Odometry good;
+  good.t = 10.0;
+  EXPECT_TRUE(isFiniteOdometry(good));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<core::Odometry> bad(6, good);
+  bad[0].p_world_imu.y() = nan;
+  bad[1].q_world_imu.coeffs().setConstant(nan);
+  bad[2].v_world.z() = std::numeric_limits<double>::infinity();
+  bad[3].pose_covariance(2, 3) = nan;
+  bad[4].twist_covariance(5, 5) = nan;
+  bad[5].q_world_imu.coeffs().setZero();
+  for (const core::Odometry& o : bad) EXPECT_FALSE(isFiniteOdometry(o)) << &o - bad.data();
 }
 
 TEST(OutputPath, ExplicitPathThenOutputDirElseEmpty) {

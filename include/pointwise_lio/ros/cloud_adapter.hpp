@@ -39,6 +39,7 @@ struct CloudResult {
   bool ok = false;
   std::string error;                  ///< why the message was refused (ok == false)
   core::Scan scan;                    ///< valid points; absolute times, s
+  std::string frame_id;               ///< the message header's frame_id
   CloudTimeDecision decision;
   bool decision_changed = false;      ///< first message or layout changed: log the summary
   std::vector<std::string> warnings;  ///< e.g. times outside the scan period; log throttled

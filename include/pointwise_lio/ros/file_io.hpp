@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,38 @@ class TumStreamWriter {
   std::string buffer_;
   int fd_ = -1;
   std::size_t lines_ = 0;
+};
+
+/// The trajectory of a running node kept on disk instead of in memory (constant memory: the
+/// 64 KiB write buffer). TUM lines go to an anonymous temporary file, created in `dir` and
+/// unlinked at once, so nothing is left behind even after SIGKILL and the disk space (~80 B per
+/// pose) is freed with the spool. copyTo() writes the lines so far to a path atomically.
+/// add() / flush() are not thread-safe; copyTo() of a size taken after flush() may run in
+/// another thread while add() goes on (it reads with pread below that size). Throws
+/// std::runtime_error naming the path.
+class TrajectorySpool {
+ public:
+  /// `dir` empty: $TMPDIR, else /tmp.
+  explicit TrajectorySpool(const std::string& dir);
+  ~TrajectorySpool();
+  TrajectorySpool(const TrajectorySpool&) = delete;
+  TrajectorySpool& operator=(const TrajectorySpool&) = delete;
+
+  void add(const TumPose& pose);
+  /// Writes the buffered lines; afterwards bytes() bytes of complete lines are on disk.
+  void flush();
+  std::size_t lines() const { return lines_; }
+  std::uint64_t bytes() const { return bytes_; }  ///< written or buffered
+  /// Copies the first `bytes` bytes (a value of bytes() taken after flush()) to `path`.
+  void copyTo(const std::string& path, std::uint64_t bytes) const;
+  const std::string& directory() const { return dir_; }
+
+ private:
+  std::string dir_;
+  std::string buffer_;
+  int fd_ = -1;
+  std::size_t lines_ = 0;
+  std::uint64_t bytes_ = 0;
 };
 
 /// Binary PCD v0.7, fields x y z float32, unorganised (WIDTH = n, HEIGHT = 1).

@@ -57,6 +57,19 @@ struct ImuInputConfig {
   void validate() const;
 };
 
+/// Where T_imu_lidar comes from, read from the "lidar/" section next to lidar/extrinsic_*.
+struct ExtrinsicSourceConfig {
+  /// true: T_imu_lidar is looked up in TF as node/imu_frame <- node/lidar_frame (parent imu,
+  /// child lidar; /tf_static for the node, the bag's /tf_static for the runner), replacing
+  /// lidar/extrinsic_*; the pipeline starts once it is known (extrinsic_tf.hpp).
+  bool from_tf = false;
+
+  template <class V>
+  void visit(V& v) {
+    v("extrinsic_from_tf", from_tf, "", "T_imu_lidar from TF node/imu_frame <- node/lidar_frame");
+  }
+};
+
 struct InputConfig {
   std::string imu_topic = "/imu";
   std::string lidar_topic = "/points";  ///< PointCloud2 or Livox CustomMsg (v1 or v2)
@@ -66,6 +79,7 @@ struct InputConfig {
   double clock_mismatch_s = 2.0;  ///< IMU vs LiDAR header stamps further apart: clock mismatch
   CloudInputConfig cloud;
   ImuInputConfig imu_input;
+  ExtrinsicSourceConfig extrinsic;  ///< lidar/extrinsic_from_tf (not in visit(): another section)
 
   template <class V>
   void visit(V& v) {

@@ -15,7 +15,9 @@
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_srvs/Trigger.h>
+#include <tf2_ros/buffer.h>
 #include <tf2_ros/static_transform_broadcaster.h>
+#include <tf2_ros/transform_listener.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <topic_tools/shape_shifter.h>
 
@@ -36,6 +38,7 @@
 #include "pointwise_lio/core/pipeline.hpp"
 #include "pointwise_lio/ros/file_io.hpp"
 #include "pointwise_lio/ros/input_config.hpp"
+#include "pointwise_lio/ros/input_monitor.hpp"
 #include "pointwise_lio/ros/node_config.hpp"
 
 namespace pointwise_lio::ros1 {
@@ -110,6 +113,10 @@ struct NodeStatsSnapshot {
   std::string last_cloud_error;
   std::string cloud_decision;
   core::InputCounters pipeline;
+  InputMonitorCounters monitor;      ///< timing and frame faults (input_monitor.hpp)
+  std::size_t resets = 0;            ///< automatic resets (clock jump, IMU gap, non-finite state)
+  std::string last_reset_reason;
+  std::size_t odometry_non_finite = 0;  ///< estimates not published: NaN / Inf
 };
 
 class NodeStats {
@@ -159,9 +166,11 @@ nav_msgs::Odometry toOdometryMsg(const core::Odometry& odometry,
 geometry_msgs::TransformStamped toTransformMsg(const Eigen::Isometry3d& T_parent_child,
                                                const std::string& parent,
                                                const std::string& child, const ros::Time& stamp);
-/// Unorganised x y z float32 cloud.
+/// Unorganised x y z float32 cloud; non-finite points are left out.
 sensor_msgs::PointCloud2 toCloudMsg(const std::vector<Eigen::Vector3f>& points,
                                     const std::string& frame, const ros::Time& stamp);
+/// True when every published field of the estimate (pose, twist, covariances) is finite.
+bool isFiniteOdometry(const core::Odometry& odometry);
 /// "path" or, when empty, "<output_dir>/<default_name>"; "" when neither is set.
 std::string resolveOutputPath(const std::string& path, const std::string& output_dir,
                               const std::string& default_name);
@@ -191,9 +200,23 @@ class LioNode {
   // Worker thread.
   void workerLoop();
   void processBatch(InputBatch& batch, bool final_flush);
+  void handleOutput(const core::ProcessOutput& output, bool final_flush);
   void feedImu(const PendingImu& pending);
   void feedCloud(const PendingCloud& pending);
+  /// Logs a monitor verdict and resets on InputAction::kReset; false when the input is dropped.
+  bool admit(const InputVerdict& verdict);
+  /// Automatic reset (worker, pipeline_mutex_ held): saves the map and trajectory so far next
+  /// to node/output_dir's files when it is set, clears the estimator, logs the reason.
+  void resetPipeline(const std::string& reason);
+  /// Estimator, map, path, trajectory and the input history cleared (pipeline_mutex_ held).
+  void clearState();
   void logInitStatus();
+  /// Builds the pipeline once the extrinsic is known (at once, unless lidar/extrinsic_from_tf:
+  /// then when TF has it). False while waiting (pipeline_mutex_ held).
+  bool ensurePipeline();
+  /// With lidar/extrinsic_from_tf: which static transforms the node may publish without
+  /// conflicting with the tree it read, and T_base_imu_ from it when connected.
+  void adoptTfTree();
   // Outputs (worker thread).
   void publishOdometry(const std::vector<core::Odometry>& odometry);
   void publishScan(const core::ScanReport& report);
@@ -206,6 +229,8 @@ class LioNode {
   SaveResult saveMap(const std::string& requested_path);
   SaveResult saveTrajectory(const std::string& requested_path);
   void saveOnShutdown();
+  /// A new spool in node/output_dir, else in $TMPDIR or /tmp.
+  std::shared_ptr<TrajectorySpool> newTrajectorySpool() const;
   // Monitoring (callback thread).
   void watchdog(const ros::SteadyTimerEvent& event);
   void subscribeCloud();
@@ -223,10 +248,17 @@ class LioNode {
 
   // Worker-owned state (pipeline shared with the services under pipeline_mutex_).
   std::mutex pipeline_mutex_;
-  std::unique_ptr<core::Pipeline> pipeline_;
+  std::unique_ptr<core::Pipeline> pipeline_;  ///< null until the extrinsic is known
+  Eigen::Isometry3d T_base_imu_ = Eigen::Isometry3d::Identity();  ///< node/base_imu_* or TF
+  bool publish_base_imu_tf_ = true;   ///< static base_frame -> imu_frame
+  bool publish_imu_lidar_tf_ = true;  ///< static imu_frame -> lidar_frame (not when read from TF)
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;  ///< lidar/extrinsic_from_tf only
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::unique_ptr<CloudAdapter> cloud_adapter_;
   std::unique_ptr<ImuAdapter> imu_adapter_;
   std::unique_ptr<ClockChecker> clock_checker_;
+  std::unique_ptr<InputMonitor> monitor_;
+  std::string pending_reset_;  ///< reason of a reset requested while publishing
   int last_init_state_ = -1;  ///< core::InitState last logged
   double last_odometry_published_t_ = -1.0;
   std::chrono::steady_clock::time_point last_map_publish_{};
@@ -235,9 +267,9 @@ class LioNode {
   std::thread worker_;
   std::atomic<bool> stop_{false};
   NodeStats stats_;  ///< thread-safe counters for diagnostics
-  /// Published estimates for save_trajectory, 64 B each (pipeline_mutex_): 46 MB per hour at
-  /// a 200 Hz IMU, proportionally less with node/odometry_max_rate.
-  std::vector<TumPose> trajectory_;
+  /// Published estimates for save_trajectory, spooled to an anonymous file (pipeline_mutex_;
+  /// constant memory). A reset replaces it; a save in progress keeps the old one alive.
+  std::shared_ptr<TrajectorySpool> trajectory_;
   PathBuilder path_;                        ///< (pipeline_mutex_)
   bool saved_on_shutdown_ = false;
   std::chrono::steady_clock::time_point start_time_ = std::chrono::steady_clock::now();
@@ -252,6 +284,7 @@ class LioNode {
   std::size_t diag_prev_imu_ = 0;
   std::size_t diag_prev_clouds_ = 0;
   double diag_prev_wall_s_ = 0.0;
+  double last_diagnostics_s_ = 0.0;
 
   ros::Subscriber imu_sub_;
   ros::Subscriber cloud_sub_;

@@ -177,5 +177,55 @@ TEST(FileIo, UncommittedStreamKeepsThePreviousFile) {
   EXPECT_EQ(listDir(dir), std::vector<std::string>{"trajectory.tum"});
 }
 
+std::size_t residentKb() {
+  std::ifstream statm("/proc/self/statm");
+  std::size_t pages = 0, resident = 0;
+  statm >> pages >> resident;
+  return resident * 4;  // 4 KiB pages
+}
+
+// The node's trajectory spool: the copy is byte for byte writeTum's text, no file is visible in
+// the spool's folder (it is anonymous), and a size taken at a flush copies exactly those lines
+// while more are appended.
+TEST(FileIo, TrajectorySpoolCopiesAreCompleteAndAnonymous) {
+  const std::vector<core::Odometry> poses = randomPoses(3000);
+  const std::string dir = tempDir("spool");
+  writeTum(dir + "/reference.tum", poses);
+  TrajectorySpool spool(dir);
+  EXPECT_EQ(spool.directory(), dir);
+  for (std::size_t i = 0; i < 1000; ++i) spool.add(toTumPose(poses[i]));
+  spool.flush();
+  const std::uint64_t first_bytes = spool.bytes();
+  for (std::size_t i = 1000; i < poses.size(); ++i) spool.add(toTumPose(poses[i]));
+  spool.copyTo(dir + "/first.tum", first_bytes);  // lines added since are not in it
+  spool.flush();
+  spool.copyTo(dir + "/all.tum", spool.bytes());
+  EXPECT_EQ(spool.lines(), poses.size());
+  const std::string reference = readAll(dir + "/reference.tum");
+  EXPECT_EQ(readAll(dir + "/all.tum"), reference);
+  const std::string first = readAll(dir + "/first.tum");
+  EXPECT_EQ(std::count(first.begin(), first.end(), '\n'), 1000);
+  EXPECT_EQ(reference.compare(0, first.size(), first), 0);
+  std::vector<std::string> names = listDir(dir);
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"all.tum", "first.tum", "reference.tum"}));
+  EXPECT_THROW(TrajectorySpool(dir + "/missing/folder"), std::runtime_error);
+}
+
+// Memory stays at the write buffer however long the run: 300 000 poses (25 min at 200 Hz) would
+// take 19 MB as TumPose vector, the spool needs its 64 KiB buffer.
+TEST(FileIo, TrajectorySpoolMemoryIsConstant) {
+  TrajectorySpool spool(tempDir("spool_memory"));
+  const std::vector<core::Odometry> poses = randomPoses(1000);
+  for (std::size_t i = 0; i < 1000; ++i) spool.add(toTumPose(poses[i]));
+  const std::size_t before_kb = residentKb();
+  for (std::size_t i = 0; i < 300000; ++i) spool.add(toTumPose(poses[i % poses.size()]));
+  const std::size_t after_kb = residentKb();
+  std::printf("RSS %zu kB -> %zu kB after 300000 poses (%.1f MB on disk)\n", before_kb, after_kb,
+              spool.bytes() / 1e6);
+  EXPECT_LT(after_kb, before_kb + 2048);
+  EXPECT_GT(spool.bytes(), 300000u * 60);
+}
+
 }  // namespace
 }  // namespace pointwise_lio::ros1
