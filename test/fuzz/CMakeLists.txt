@@ -29,11 +29,13 @@ find_library(CPP_COMMON_LIB cpp_common REQUIRED)
 set(PWLIO_SAN -fsanitize=address,undefined -fno-sanitize-recover=undefined
     -fno-omit-frame-pointer)
 
-# The core (config validation calls into several core files): sanitizers, no coverage feedback.
+# The core (config validation calls into several core files): sanitizers, no coverage feedback,
+# and -O0: only the validate() functions run here, and the Eigen-heavy core then compiles in a
+# fraction of the -O2 time (it is rebuilt whenever a core header changes).
 file(GLOB PWLIO_CORE_SOURCES CONFIGURE_DEPENDS ${PWLIO_ROOT}/src/core/*.cpp)
 add_library(pwlio_fuzz_core STATIC ${PWLIO_CORE_SOURCES})
 target_include_directories(pwlio_fuzz_core PUBLIC ${PWLIO_ROOT}/include)
-target_compile_options(pwlio_fuzz_core PUBLIC ${PWLIO_SAN})
+target_compile_options(pwlio_fuzz_core PUBLIC ${PWLIO_SAN} PRIVATE -O0 -g1)
 target_link_libraries(pwlio_fuzz_core PUBLIC Eigen3::Eigen)
 
 # The code under test, instrumented for coverage (fuzzer-no-link) and the sanitizers.

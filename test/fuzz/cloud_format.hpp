@@ -35,7 +35,7 @@ inline const std::vector<std::string>& fieldNames() {
   return names;
 }
 
-constexpr std::size_t kMaxExactDataBytes = 1 << 20;  // cap on the "exact size" data mode
+constexpr std::size_t kMaxExactDataBytes = 1 << 15;  // cap on the "exact size" data mode (speed)
 
 inline CloudInput decodeCloud(const std::uint8_t* data, std::size_t size) {
   ByteReader in(data, size);
