@@ -30,6 +30,9 @@ def parse_args(argv, root):
     p.add_argument("--docs", metavar="DIR", default=os.path.join(root, "docs"),
                    help="where BENCHMARK.md and benchmark/*.png go")
     p.add_argument("--no-docs", action="store_true", help="print the table only")
+    p.add_argument("--reuse-runs", action="store_true",
+                   help="do not replay: recompute the figures from the outputs (stats.json, "
+                   "trajectory.tum, proc_samples.json) of an earlier invocation")
     p.add_argument("--long-section-only", action="store_true",
                    help="run only the long recording and rewrite only its parts of "
                    "BENCHMARK.md (section, runs-list line, recordings row, long_*.png)")
@@ -46,7 +49,13 @@ def run_one(root, args, run, recordings):
             "bag_mb": os.path.getsize(os.path.join(folder, "data.bag")) / 1e6}
     recordings.append((run["name"], info))
     output = os.path.join(args.output, run["name"])
-    samples = runner.run_bag(root, folder, run["config"], run.get("set", []), output, log)
+    saved = os.path.join(output, "proc_samples.json")
+    if args.reuse_runs and os.path.exists(saved):
+        with open(saved, "r", encoding="utf-8") as f:
+            samples = [tuple(x) for x in json.load(f)["samples"]]
+        log("  reusing the outputs in " + output)
+    else:
+        samples = runner.run_bag(root, folder, run["config"], run.get("set", []), output, log)
     fig, series = run_figures(run, folder, meta, output, samples)
     with open(os.path.join(output, "figures.json"), "w", encoding="utf-8") as f:
         json.dump(fig, f, indent=2, default=str)

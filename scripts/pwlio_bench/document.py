@@ -29,7 +29,9 @@ DEFINITIONS = """\
   (~70-95 MB), not the runner's. **RSS growth**: VmRSS of the `run_bag` process sampled from `/proc/<pid>/status` every 0.5 s by this script,
   at the end of the run minus at the first data minute (half the run when it is shorter than
   two minutes). The data time of a sample is estimated from the offset of the runner's read
-  position in the bag (`pos` in `/proc/<pid>/fdinfo/<fd>`) as a fraction of the bag size,
+  position in the bag (`pos` in `/proc/<pid>/fdinfo/<fd>`) as a fraction of the bag size
+  (samples taken while rosbag opens the bag, when the offset sweeps the file for the index,
+  count as data time 0),
   since the bag is written in time order at a near-constant byte rate (the bytes read,
   `rchar`, are no proxy: rosbag reads ~1.45x the bag, at a rate that changes along the run).
 - **odom Hz**: poses in `trajectory.tum` per data second (first to last pose).

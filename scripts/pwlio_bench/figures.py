@@ -38,15 +38,19 @@ def data_progress(samples, bag_bytes, duration_s):
     The bag holds its messages in time order at a near-constant byte rate, so the offset as a
     fraction of the bag size is the fraction of the data replayed. rosbag reads the index at the
     end of the file when it opens the bag: samples before the first offset in the first half of
-    the file count as 0. After that the running maximum keeps the progress monotonic through
-    short backward seeks (a single early offset must not hold back the samples before it).
-    Returns None without samples.
+    the file count as 0. On a large bag the opening is slow enough to be sampled: rosbag visits
+    every chunk's index records, so the offset sweeps forward through the whole file and then
+    jumps back to the first messages; the samples before that jump (more than 10 % of the bag
+    backwards) also count as 0. After that the running maximum keeps the progress monotonic
+    through short backward seeks (a single early offset must not hold back the samples before
+    it). Returns None without samples.
     """
     if not samples or not bag_bytes:
         return None
     offset = np.array([s[3] for s in samples], dtype=float)
+    jumps = np.nonzero(np.diff(offset) < -0.1 * bag_bytes)[0]
     low = np.nonzero(offset < 0.5 * bag_bytes)[0]
-    start = int(low[0]) if len(low) else len(offset)
+    start = int(jumps[0]) + 1 if len(jumps) else (int(low[0]) if len(low) else len(offset))
     offset[:start] = 0.0
     offset = np.maximum.accumulate(offset)
     return np.clip(offset / bag_bytes, 0.0, 1.0) * duration_s

@@ -77,6 +77,7 @@ def long_text(long_results, recordings):
             "Linux keeps ru_maxrss across exec(), so it holds the RSS of the benchmark's Python "
             "process the runner was forked from (see Definitions).".format(
                 f.get("runner_peak_rss_mb") or 0.0)
+            + _opening_note(series)
             + "\n\nrun_bag's memory over the run (0.5 s /proc samples):\n\n"
             + rss_over_time(series))
 
@@ -94,6 +95,19 @@ def rss_over_time(series, marks=(60, 300, 600, 900, 1200, 1500, 1800, 2400, 3000
         hwm = samples[i][4] if len(samples[i]) > 4 else float("nan")
         rows.append("| {:.0f} | {:.1f} | {:.1f} |".format(mark, samples[i][1], hwm))
     return "\n".join(rows)
+
+
+def _opening_note(series):
+    """The RSS reached before the first message is replayed (rosbag's index, read at open)."""
+    progress, samples = series.get("progress"), series.get("samples") or []
+    if progress is None or not samples:
+        return ""
+    first = next((i for i, p in enumerate(progress) if p > 0), None)
+    if first is None:
+        return ""
+    return (" VmRSS was already {:.1f} MB when the first messages were replayed: rosbag reads "
+            "the index of every message in the bag when it opens it, so this part grows with "
+            "the bag's length but not during the replay.".format(samples[first][1]))
 
 
 def _gen_rss(gen):

@@ -111,6 +111,15 @@ class SuiteTest(unittest.TestCase):
 
 
 class LongRunDocumentTest(unittest.TestCase):
+    def test_progress_ignores_the_index_sweep_of_a_large_bag_at_open(self):
+        bag = 1000
+        opening = [(0.0, 20.0, 0.0, 40), (0.5, 30.0, 0.0, 400), (1.0, 40.0, 0.0, 950)]
+        replay = [(1.5 + 0.5 * i, 48.0, 0.1 * i, 10 + 99 * i) for i in range(11)]
+        p = figures.data_progress(opening + replay, bag, 100.0)
+        self.assertTrue(np.all(p[:3] == 0.0))
+        self.assertAlmostEqual(p[3], 1.0)
+        self.assertAlmostEqual(p[-1], 100.0)
+
     def test_sampled_peak_is_vmhwm_not_the_runner_maxrss(self):
         s = [(0.5 * i, 30.0 + (i == 3) * 5.0, 0.1 * i, 10 * i, 31.0 + i) for i in range(6)]
         self.assertAlmostEqual(figures.sampled_peak_mb(s), 36.0)  # VmHWM of the last sample
