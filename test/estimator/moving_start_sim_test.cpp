@@ -51,5 +51,16 @@ TEST(MovingStartSim, HandheldWalkStartedWhileMovingIsTracked) {
   EXPECT_LT(s.max_error_m, 0.3);
 }
 
+TEST(MovingStartSim, HandheldWalkWithStaticPhaseStaysStatic) {
+  const sim::Recording rec = walk("handheld", false, 20.0);
+  const core::PipelineConfig config = configFor(rec);
+  const core::InitStatus status = initStatusOf(rec, config);
+  const RunScore s = runPipeline(rec, config);
+  std::printf("[figures] handheld static start 20 s: %s; ATE %.4f m, final %.4f m\n",
+              status.message.c_str(), s.ate_m, s.final_error_m);
+  EXPECT_TRUE(status.static_start) << status.message;
+  EXPECT_LT(s.ate_m, 0.02);
+}
+
 }  // namespace
 }  // namespace pointwise_lio::regression
