@@ -16,6 +16,14 @@ lidar:
                        0.0, 0.0, 1.0]
   min_range: 1.0               # Spot's own legs and body are within 1 m of the LiDAR
   max_range: 100.0
+  max_points_per_scan: 2800    # bounds the CPU of the finer map below (docs/TUNING.md)
+# 16 rings: a sparse map. A finer map voxel and more neighbours per plane fit keep the planes
+# from mixing rings and surfaces; with the defaults (knn 5, voxel 0.5 m) the simulated legged
+# run tilted 0.3 deg in its first second of walking and sank 0.2 m over 46 m (docs/TUNING.md).
+filter:
+  knn: 12
+map:
+  voxel_size: 0.25
 cloud:
   time_field: auto             # none present: times are spread over the sweep by azimuth
   lidar_kind: spinning

@@ -11,6 +11,12 @@ lidar:
   extrinsic_rotation: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
   min_range: 0.8
   max_range: 100.0
+  max_points_per_scan: 2800    # bounds the CPU of the finer map below (docs/TUNING.md)
+# 16 rings: a sparse map; finer map voxel and more neighbours per plane fit (docs/TUNING.md).
+filter:
+  knn: 12
+map:
+  voxel_size: 0.25
 cloud:
   time_field: auto             # finds 'time' (float32, s, relative to the header stamp)
   scan_period: 0.1
