@@ -60,11 +60,14 @@ void Pipeline::Impl::fusePointGroup(PendingScan& scan, ProcessOutput& out) {
   while (!scan.done() && scan.points[scan.next].t == t) {
     const Eigen::Vector3d p_lidar = scan.points[scan.next].p_lidar.cast<double>();
     ++scan.next;
-    const bool sample = ++residual_counter % sample_every == 0;
-    const State before = sample ? filter.state() : State();
-    const PointOutcome outcome =
-        fusePoint(filter, map, extrinsic, point_config, p_lidar, knn_scratch, p_world);
-    if (sample && outcome != PointOutcome::kNoPlane) sampleResidual(scan, before, p_lidar);
+    PointOutcome outcome;
+    if (++residual_counter % sample_every == 0) {  // health: residual before the update
+      const State before = filter.state();
+      outcome = fusePoint(filter, map, extrinsic, point_config, p_lidar, knn_scratch, p_world);
+      if (outcome != PointOutcome::kNoPlane) sampleResidual(scan, before, p_lidar);
+    } else {
+      outcome = fusePoint(filter, map, extrinsic, point_config, p_lidar, knn_scratch, p_world);
+    }
     if (outcome == PointOutcome::kRejected) {
       ++r.points_rejected;
       continue;

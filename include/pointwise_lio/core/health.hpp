@@ -25,7 +25,7 @@ struct HealthConfig {
   /// Median |point-to-plane residual| of a scan's matched points above this is divergence
   /// (sampled every `residual_sample_every`-th point, so it costs nothing measurable).
   double max_median_residual_m = 0.25;
-  int residual_sample_every = 16;
+  int residual_sample_every = 32;
   int max_restores = 10;               ///< restores without a healthy scan between; then reset
   double max_snapshot_age_s = 2.0;     ///< an older last-good state is not restored: reset
   // Time anomalies (seconds on the IMU clock).
