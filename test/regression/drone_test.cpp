@@ -23,7 +23,7 @@ TEST(RegressionDrone, AviaCampusThirtySecondsAccelInG) {
   // Measured (seeds 1 / 2 / 3, PWLIO_REGRESSION_SEED): ATE 21.4 / 39.9 / 21.4 mm, max 36.5 / 59.9
   // / 39.8 mm, final (unaligned) 41 / 97 / 81 mm over ~130 m; 4730 fused points per scan.
   EXPECT_GE(s.scans, 298u);
-  EXPECT_GT(s.points_fused, 3000u * s.scans);
+  EXPECT_GT(s.points_fused, 2000u * s.scans);  // a collapse, not tuning
   EXPECT_LT(s.ate_m, 0.08) << "ATE RMSE after SE(3) alignment";
   EXPECT_LT(s.max_error_m, 0.12);
   EXPECT_LT(s.final_error_m, 0.2) << "unaligned end-point error";

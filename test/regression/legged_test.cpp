@@ -19,13 +19,15 @@ TEST(RegressionLegged, Vlp16WarehouseThirtySeconds) {
   const sim::Recording rec = sim::simulate(sc);
   const RunScore s = runPipeline(rec, setupConfig("spot_vlp16_vectornav", rec));
   printScore("legged 30 s", s);
-  // Measured (seeds 1 / 2 / 3, PWLIO_REGRESSION_SEED): ATE 5.9 / 7.0 / 5.4 mm, max 18.7 / 20.0 /
-  // 20.6 mm, final (unaligned) 146 / 28 / 128 mm over ~27 m; 2880 fused points per scan.
+  // Measured with the VLP-16 tuning of d058d83 (knn 12, map voxel 0.25 m, 2800 points per scan),
+  // seeds 1 / 2 / 3 (PWLIO_REGRESSION_SEED): ATE 2.6 / 4.7 / 3.4 mm, max 8.5 / 11.5 / 9.0 mm, final
+  // (unaligned) 40 / 89 / 33 mm over ~27 m; 2300 fused points per scan. (Before it: ATE 5.4-7.0
+  // mm, final 28-146 mm.)
   EXPECT_GE(s.scans, 298u);
-  EXPECT_GT(s.points_fused, 2000u * s.scans);
-  EXPECT_LT(s.ate_m, 0.02) << "ATE RMSE after SE(3) alignment";
-  EXPECT_LT(s.max_error_m, 0.05);
-  EXPECT_LT(s.final_error_m, 0.3) << "unaligned end-point error";
+  EXPECT_GT(s.points_fused, 1500u * s.scans);
+  EXPECT_LT(s.ate_m, 0.012) << "ATE RMSE after SE(3) alignment";
+  EXPECT_LT(s.max_error_m, 0.03);
+  EXPECT_LT(s.final_error_m, 0.2) << "unaligned end-point error";
 }
 
 }  // namespace

@@ -26,7 +26,7 @@ TEST(RegressionLoop, Os1_64CampusLapEndsWhereItStarted) {
   // Measured (seeds 1 / 2 / 3, PWLIO_REGRESSION_SEED): ATE 7.1 / 14.5 / 7.4 mm, max 16.4 / 23.9 /
   // 15.1 mm, end-to-start gap 11.7 / 22.0 / 10.6 mm over 304 m; 4725 fused points per scan.
   EXPECT_GE(s.scans, 1198u);
-  EXPECT_GT(s.points_fused, 3000u * s.scans);
+  EXPECT_GT(s.points_fused, 2000u * s.scans);  // a collapse, not tuning
   EXPECT_LT(s.ate_m, 0.03) << "ATE RMSE after SE(3) alignment";
   EXPECT_LT(s.max_error_m, 0.05);
   EXPECT_LT(s.final_error_m, 0.05) << "unaligned end-point error";

@@ -23,7 +23,7 @@ TEST(RegressionMid360, HandheldWarehouseThirtySecondsAccelInG) {
   // Measured (seeds 1 / 2 / 3, PWLIO_REGRESSION_SEED): ATE 2.6 / 8.0 / 2.2 mm, max 6.2 / 15.4 /
   // 4.6 mm, final (unaligned) 12 / 88 / 19 mm over ~35 m; 4130 fused points per scan.
   EXPECT_GE(s.scans, 298u);
-  EXPECT_GT(s.points_fused, 3000u * s.scans);
+  EXPECT_GT(s.points_fused, 2000u * s.scans);  // a collapse, not tuning
   EXPECT_LT(s.ate_m, 0.02) << "ATE RMSE after SE(3) alignment";
   EXPECT_LT(s.max_error_m, 0.04);
   EXPECT_LT(s.final_error_m, 0.2) << "unaligned end-point error";
