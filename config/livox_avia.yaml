@@ -12,7 +12,12 @@ lidar:
   extrinsic_rotation: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
   min_range: 0.5
   max_range: 200.0
-  downsample_voxel: 0.5
+  # Speed defaults (docs/SPEED.md): 0.8 m voxel (~3500 points per scan) with a tighter point
+  # noise and 4 plane neighbours: >= 10x replay on the drone and aggressive runs, ATE within target.
+  downsample_voxel: 0.8
+  point_noise: 0.15
+filter:
+  knn: 4
 cloud:
   lidar_kind: solid_state      # non-repetitive pattern; CustomMsg carries offset_time per point
   scan_period: 0.1

@@ -14,6 +14,11 @@ lidar:
   min_range: 0.3
   max_range: 70.0
   downsample_voxel: 0.4
+  # Speed defaults (docs/SPEED.md): every 3rd raw point, 3800 points per scan, tighter point
+  # noise: >= 10x replay with ~7-9 mm ATE on the simulated warehouse walk.
+  point_stride: 3
+  max_points_per_scan: 3800
+  point_noise: 0.1
 cloud:
   lidar_kind: solid_state
   scan_period: 0.1

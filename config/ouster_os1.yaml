@@ -17,6 +17,8 @@ lidar:
   min_range: 0.5
   max_range: 120.0
   downsample_voxel: 0.5
+  # Speed default (docs/SPEED.md): 3500 points per scan (5000 by default): >= 11x replay.
+  max_points_per_scan: 3500
 cloud:
   time_field: t
   time_unit: ns
