@@ -36,3 +36,8 @@ node:
   base_frame: lio_base_link
   imu_frame: lio_imu
   lidar_frame: lio_lidar
+init:
+  # A static start reads an initial accel bias as tilt (0.065 m/s^2 = 0.38 deg on one seed);
+  # letting the map correct gravity by about the bias prior halves the legged ATE
+  # (test_regression_legged_test, 30 s, seeds 1/2/3: 2.6/4.7/3.4 mm -> 2.0/1.8/2.3 mm).
+  static_gravity_std: 0.05

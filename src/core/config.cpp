@@ -116,6 +116,7 @@ void InitConfig::validate() const {
           accel_unit_tolerance, "a fraction in (0.05, 0.5] (wider bands overlap between units)");
   requirePositive("init/static_rotation_std", static_rotation_std_rad);
   requirePositive("init/static_velocity_std", static_velocity_std_m_s);
+  requirePositive("init/static_gravity_std", static_gravity_std_m_s2);
   requirePositive("init/accel_bias_std", accel_bias_std_m_s2);
   requirePositive("init/moving_rotation_std", moving_rotation_std_rad);
   requirePositive("init/moving_velocity_std", moving_velocity_std_m_s);

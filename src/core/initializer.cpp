@@ -13,7 +13,6 @@ namespace {
 // for conditioning), gravity's magnitude is known, and omega / acc are measured directly by the
 // very next IMU sample, so their prior only has to be wide enough not to fight it.
 constexpr double kPositionStd = 1e-3;       ///< m
-constexpr double kStaticGravityStd = 1e-3;  ///< m/s^2
 constexpr double kGyroBiasStdFloor = 1e-3;  ///< rad/s, added to the window's standard error
 constexpr double kStaticOmegaStd = 0.05;    ///< rad/s
 constexpr double kMovingOmegaStd = 0.5;     ///< rad/s
@@ -170,7 +169,7 @@ void Initializer::tryInitialize() {
   }
   set(idx::kPos, kPositionStd);
   set(idx::kBa, init_.accel_bias_std_m_s2);
-  set(idx::kGrav, is_static ? kStaticGravityStd : init_.moving_gravity_std_m_s2);
+  set(idx::kGrav, is_static ? init_.static_gravity_std_m_s2 : init_.moving_gravity_std_m_s2);
   set(idx::kOmega, is_static ? kStaticOmegaStd : kMovingOmegaStd);
   set(idx::kAcc, is_static ? kStaticAccStd : kMovingAccStd);
   covariance_ = sigma.cwiseAbs2().asDiagonal();

@@ -154,6 +154,9 @@ struct InitConfig {
   double accel_unit_tolerance = 0.4;
   double static_rotation_std_rad = 0.01;    ///< initial tilt std of a static start, per axis
   double static_velocity_std_m_s = 0.01;    ///< initial velocity std of a static start
+  /// Initial gravity std of a static start: how far the map may still correct the tilt that an
+  /// initial accel bias puts into the static gravity estimate.
+  double static_gravity_std_m_s2 = 1e-3;
   double accel_bias_std_m_s2 = 0.05;        ///< initial accel bias std (both starts)
   // Initial std of a moving start (a static start's come from the window's statistics).
   double moving_rotation_std_rad = 0.2;     ///< per axis
@@ -180,6 +183,7 @@ struct InitConfig {
       "allowed relative deviation of the mean specific force from gravity");
     v("static_rotation_std", static_rotation_std_rad, "rad", "initial rotation std, static start");
     v("static_velocity_std", static_velocity_std_m_s, "m/s", "initial velocity std, static start");
+    v("static_gravity_std", static_gravity_std_m_s2, "m/s^2", "initial gravity std, static start");
     v("accel_bias_std", accel_bias_std_m_s2, "m/s^2", "initial accel bias std");
     v("moving_rotation_std", moving_rotation_std_rad, "rad", "initial rotation std, moving start");
     v("moving_velocity_std", moving_velocity_std_m_s, "m/s", "initial velocity std, moving start");
