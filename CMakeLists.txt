@@ -33,6 +33,10 @@ endif()
 include(cmake/core.cmake)         # pointwise_lio_core + its unit tests and benchmarks
 include(cmake/sim.cmake)          # pointwise_lio_sim (+ the simulate CLI under catkin)
 include(cmake/regression.cmake OPTIONAL)  # ROS-free regression tests on simulated runs
+# Estimator tests on simulated runs (online extrinsic, moving start): core + simulator, no ROS.
+if(TARGET pointwise_lio_sim)
+  pwlio_add_gtests_in(test/estimator test_estimator LIBS pointwise_lio_sim)
+endif()
 if(NOT PWLIO_CORE_ONLY)
   include(cmake/ros.cmake)        # pointwise_lio_ros adapters + the offline runner
   include(cmake/node.cmake OPTIONAL)  # LioNode: nodelet, node, launch checks, rostests
