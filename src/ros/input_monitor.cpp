@@ -53,7 +53,7 @@ InputVerdict InputMonitor::imuStep(double stamp_s) {
     verdict.action = InputAction::kReset;
     verdict.message =
         "clock jumped back by " + format("%.3f s", -dt) + " on " + topic +
-        " (more than node/clock_jump_back = " + format("%.1f s", config_.clock_jump_back_s) +
+        " (more than health/clock_jump_back = " + format("%.1f s", config_.clock_jump_back_s) +
         "): bag looped or sim time reset";
     return verdict;
   }
@@ -72,7 +72,7 @@ InputVerdict InputMonitor::imuStep(double stamp_s) {
     verdict.action = InputAction::kReset;
     verdict.message =
         "no IMU data on " + topic + " for " + format("%.2f s", dt) +
-        " of stamps (more than node/imu_gap_reset = " + format("%.1f s", config_.imu_gap_reset_s) +
+        " of stamps (more than health/max_imu_gap = " + format("%.1f s", config_.imu_gap_reset_s) +
         "): the state cannot be propagated that long";
     window_start_s_ = stamp_s;
     window_count_ = 0;
@@ -127,7 +127,7 @@ InputVerdict InputMonitor::checkCloud(double stamp_s, const std::string& frame_i
     verdict.action = InputAction::kReset;
     verdict.message =
         "clock jumped back by " + format("%.3f s", last_cloud_s_ - stamp_s) + " on " + topic +
-        " (more than node/clock_jump_back = " + format("%.1f s", config_.clock_jump_back_s) +
+        " (more than health/clock_jump_back = " + format("%.1f s", config_.clock_jump_back_s) +
         "): bag looped or sim time reset";
   } else if (have_cloud_ && stamp_s <= last_cloud_s_) {
     ++counters_.scans_backwards;

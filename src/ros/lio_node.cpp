@@ -16,16 +16,17 @@ double steadySecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-InputMonitorConfig monitorConfig(const NodeConfig& node, const InputConfig& input) {
+InputMonitorConfig monitorConfig(const NodeConfig& node, const InputConfig& input,
+                                 const core::HealthConfig& health) {
   InputMonitorConfig config;
   config.imu_topic = input.imu_topic;
   config.lidar_topic = input.lidar_topic;
   config.imu_frame = node.imu_frame;
   config.lidar_frame = node.lidar_frame;
   config.check_frames = node.check_frames;
-  config.clock_jump_back_s = node.clock_jump_back_s;
+  config.clock_jump_back_s = health.clock_jump_back_s;
   config.imu_gap_warn_s = node.imu_gap_warn_s;
-  config.imu_gap_reset_s = node.imu_gap_reset_s;
+  config.imu_gap_reset_s = std::max(health.max_imu_gap_s, node.imu_gap_warn_s);
   config.imu_rate_drop = node.imu_rate_drop;
   config.clock_mismatch_s = input.clock_mismatch_s;
   return config;
@@ -49,7 +50,8 @@ LioNode::LioNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   imu_adapter_ = std::make_unique<ImuAdapter>(input_config_.imu_input);
   clock_checker_ = std::make_unique<ClockChecker>(
       input_config_.clock_mismatch_s, input_config_.imu_topic, input_config_.lidar_topic);
-  monitor_ = std::make_unique<InputMonitor>(monitorConfig(config_, input_config_));
+  monitor_ = std::make_unique<InputMonitor>(
+      monitorConfig(config_, input_config_, pipeline_config_.health));
   queue_.setLimits(config_.max_pending_imu, config_.max_pending_scans);
   path_.configure(config_.odom_frame, config_.path_max_poses, config_.path_min_spacing_m);
   trajectory_ = newTrajectorySpool();
@@ -219,9 +221,11 @@ void LioNode::processBatch(InputBatch& batch, bool final_flush) {
   }
   const core::InputCounters counters = pipeline_->inputCounters();
   const InputMonitorCounters monitor = monitor_->counters();
+  const core::HealthReport health = pipeline_->health();
   stats_.update([&](NodeStatsSnapshot& s) {
     s.pipeline = counters;
     s.monitor = monitor;
+    s.health = health;
   });
   batch = InputBatch();
 }
@@ -248,6 +252,7 @@ void LioNode::handleOutput(const core::ProcessOutput& output, bool final_flush) 
     });
     if (!final_flush) publishScan(report);
   }
+  for (const core::HealthEvent& event : output.health_events) onHealthEvent(event);
 }
 
 void LioNode::logInitStatus() {

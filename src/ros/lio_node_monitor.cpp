@@ -159,6 +159,8 @@ void LioNode::diagnoseEstimator(diagnostic_updater::DiagnosticStatusWrapper& sta
                                                s.last_reset_reason + "): " + s.init_message);
   } else if (!s.initialized) {
     status.summary(DiagnosticStatus::WARN, "initialising: " + s.init_message);
+  } else if (!s.health.healthy) {
+    status.summary(DiagnosticStatus::WARN, "estimator health: " + s.health.last_event.reason);
   } else if (s.scans_processed > 0 && s.last_points_fused == 0) {
     status.summary(DiagnosticStatus::WARN, "last scan fused no point (degenerate scene?)");
   } else {
@@ -168,6 +170,25 @@ void LioNode::diagnoseEstimator(diagnostic_updater::DiagnosticStatusWrapper& sta
   status.add("resets", s.resets);
   status.add("last reset reason", s.last_reset_reason);
   status.add("odometry not published (non-finite)", s.odometry_non_finite);
+  const core::HealthReport& h = s.health;
+  status.add("health", h.healthy ? "healthy" : "not healthy (re-initialising or IMU rate low)");
+  status.add("divergences detected", h.divergences);
+  status.add("last good state restored", h.restores);
+  status.add("estimator resets (core)", h.resets);
+  status.add("core: IMU gaps / clock jumps", std::to_string(h.imu_gaps) + " / " +
+                                                 std::to_string(h.clock_jumps));
+  status.add("core: scans rejected (time / overflow)",
+             std::to_string(h.scans_rejected_time) + " / " +
+                 std::to_string(h.scans_dropped_overflow));
+  status.add("core: IMU dropped (absurd / overflow)", std::to_string(h.imu_dropped_absurd) +
+                                                          " / " +
+                                                          std::to_string(h.imu_dropped_overflow));
+  status.addf("median |residual|, last scan (m)", "%.3f", h.last_median_residual_m);
+  status.add("last health event",
+             h.last_event.fault == core::HealthFault::kNone && h.last_event.reason.empty()
+                 ? std::string("none")
+                 : std::string(core::toString(h.last_event.fault)) + ", " +
+                       core::toString(h.last_event.action) + ": " + h.last_event.reason);
   status.add("scans processed", s.scans_processed);
   status.add("saturated gyro channel-samples", s.saturated_gyro_channels);
   status.add("saturated accel channel-samples", s.saturated_accel_channels);

@@ -101,8 +101,8 @@ bool LioNode::resetService(std_srvs::Trigger::Request& /*req*/, std_srvs::Trigge
   return true;
 }
 
-void LioNode::clearState() {
-  if (pipeline_) pipeline_->reset();
+void LioNode::clearState(bool reset_core) {
+  if (pipeline_ && reset_core) pipeline_->reset();
   trajectory_ = newTrajectorySpool();
   path_.clear();
   last_odometry_published_t_ = -1.0;
@@ -112,7 +112,17 @@ void LioNode::clearState() {
   monitor_->restart();
 }
 
-void LioNode::resetPipeline(const std::string& reason) {
+void LioNode::onHealthEvent(const core::HealthEvent& event) {
+  const std::string text = std::string(core::toString(event.fault)) + ", " +
+                           core::toString(event.action) + ": " + event.reason;
+  if (event.action == core::HealthAction::kReset) {
+    resetPipeline("the estimator reset itself (" + text + ")", false);
+  } else {
+    ROS_WARN_STREAM_THROTTLE(2.0, "pointwise_lio: estimator health: " << text);
+  }
+}
+
+void LioNode::resetPipeline(const std::string& reason, bool reset_core) {
   std::string saved;
   const std::size_t number = stats_.get().resets + 1;
   if (!config_.output_dir.empty() && trajectory_->lines() > 0) {
@@ -127,12 +137,12 @@ void LioNode::resetPipeline(const std::string& reason) {
       saved = std::string("; could not save the segment before the reset: ") + error.what();
     }
   }
-  clearState();
+  clearState(reset_core);
   stats_.update([&](NodeStatsSnapshot& s) {
     ++s.resets;
     s.last_reset_reason = reason;
   });
-  ROS_WARN_STREAM("pointwise_lio: reset #" << number << " of the estimator: " << reason << saved
+  ROS_WARN_STREAM("pointwise_lio: reset #" << number << ": " << reason << saved
                                            << "; re-initialising from the next IMU data");
 }
 

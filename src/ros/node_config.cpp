@@ -61,12 +61,8 @@ void NodeConfig::validate() const {
   require(max_pending_scans >= 1, "max_pending_scans", max_pending_scans, "an integer >= 1");
   require(std::isfinite(input_timeout_s) && input_timeout_s > 0.0, "input_timeout", input_timeout_s,
           "a finite value > 0 s");
-  require(std::isfinite(clock_jump_back_s) && clock_jump_back_s > 0.0, "clock_jump_back",
-          clock_jump_back_s, "a finite value > 0 s");
   require(std::isfinite(imu_gap_warn_s) && imu_gap_warn_s > 0.0, "imu_gap_warn", imu_gap_warn_s,
           "a finite value > 0 s");
-  require(std::isfinite(imu_gap_reset_s) && imu_gap_reset_s > imu_gap_warn_s, "imu_gap_reset",
-          imu_gap_reset_s, "a finite value > node/imu_gap_warn (s)");
   require(std::isfinite(imu_rate_drop) && imu_rate_drop > 0.0 && imu_rate_drop < 1.0,
           "imu_rate_drop", imu_rate_drop, "a fraction in (0, 1)");
 }

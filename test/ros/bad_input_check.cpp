@@ -11,6 +11,8 @@
 #include <std_srvs/Trigger.h>
 
 #include <atomic>
+#include <cmath>
+#include <limits>
 #include <cstring>
 #include <map>
 #include <mutex>
@@ -253,6 +255,50 @@ TEST_F(BadInput, LivoxCustomMsgIsRead) {
   EXPECT_NE(text("point times", node).find("livox_ros_driver2/CustomMsg"), std::string::npos)
       << text("point times", node);
   EXPECT_GE(value("scans processed", node), 4);
+}
+
+// IMU faults through the node: NaN and all-zero samples are refused, the stamps jump back by
+// 10 s (a looped bag): the node resets with the reason, re-initialises and publishes odometry
+// again, never a NaN.
+TEST_F(BadInput, ClockJumpBackResetsAndCarriesOn) {
+  const std::string node = "pointwise_lio_faults";
+  std::atomic<std::size_t> odometry{0}, non_finite{0};
+  ros::Subscriber sub = nh_.subscribe<nav_msgs::Odometry>(
+      "/" + node + "/odometry", 100, [&](const nav_msgs::Odometry::ConstPtr& msg) {
+        ++odometry;
+        const auto& p = msg->pose.pose.position;
+        if (!std::isfinite(p.x + p.y + p.z + msg->pose.pose.orientation.w)) ++non_finite;
+      });
+  ros::Publisher pub = connectedPublisher<sensor_msgs::Imu>("/imu_faults");
+  auto publishFor = [&](double seconds, double stamp_offset_s) {
+    std::mt19937 rng(5);
+    std::normal_distribution<double> noise(0.0, 0.005);
+    ros::WallRate rate(200.0);
+    for (int i = 0; i < static_cast<int>(seconds * 200); ++i) {
+      sensor_msgs::Imu msg;
+      msg.header.stamp = ros::Time::now() - ros::Duration(stamp_offset_s);
+      msg.header.frame_id = "imu_link";
+      msg.angular_velocity.x = noise(rng);
+      msg.linear_acceleration.z = 9.81 + noise(rng);
+      if (i == 50) msg.angular_velocity.y = std::numeric_limits<double>::quiet_NaN();
+      if (i == 60) msg.linear_acceleration.z = 0.0, msg.angular_velocity.x = 0.0;
+      pub.publish(msg);
+      rate.sleep();
+    }
+  };
+  publishFor(4.0, 0.0);
+  ASSERT_TRUE(waitFor([&] { return odometry > 100; }, 5.0)) << "no odometry before the jump";
+  EXPECT_GE(value("IMU refused", node), 2) << "NaN and all-zero samples must be refused";
+  publishFor(5.0, 10.0);  // the bag loops: stamps 10 s back
+  ros::WallDuration(1.5).sleep();
+  EXPECT_GE(value("clock jumps back (reset)", node), 1);
+  EXPECT_GE(value("resets", node), 1);
+  EXPECT_NE(text("last reset reason", node).find("clock jumped back by"), std::string::npos)
+      << text("last reset reason", node);
+  const std::size_t before = odometry;
+  publishFor(2.0, 10.0);
+  EXPECT_GT(odometry, before + 100) << "no odometry after the reset";
+  EXPECT_EQ(non_finite, 0u);
 }
 
 }  // namespace

@@ -17,9 +17,9 @@ struct InputMonitorConfig {
   std::string imu_frame = "imu_link";      ///< node/imu_frame
   std::string lidar_frame = "lidar_link";  ///< node/lidar_frame
   bool check_frames = true;                ///< node/check_frames
-  double clock_jump_back_s = 1.0;          ///< node/clock_jump_back
+  double clock_jump_back_s = 1.0;          ///< health/clock_jump_back
   double imu_gap_warn_s = 0.1;             ///< node/imu_gap_warn
-  double imu_gap_reset_s = 2.0;            ///< node/imu_gap_reset
+  double imu_gap_reset_s = 2.0;            ///< health/max_imu_gap
   double imu_rate_drop = 0.5;              ///< node/imu_rate_drop (fraction of the nominal rate)
   double clock_mismatch_s = 2.0;           ///< clock_mismatch_s
 };

@@ -117,6 +117,7 @@ struct NodeStatsSnapshot {
   std::size_t resets = 0;            ///< automatic resets (clock jump, IMU gap, non-finite state)
   std::string last_reset_reason;
   std::size_t odometry_non_finite = 0;  ///< estimates not published: NaN / Inf
+  core::HealthReport health;            ///< the pipeline's divergence / time-anomaly report
 };
 
 class NodeStats {
@@ -207,9 +208,14 @@ class LioNode {
   bool admit(const InputVerdict& verdict);
   /// Automatic reset (worker, pipeline_mutex_ held): saves the map and trajectory so far next
   /// to node/output_dir's files when it is set, clears the estimator, logs the reason.
-  void resetPipeline(const std::string& reason);
-  /// Estimator, map, path, trajectory and the input history cleared (pipeline_mutex_ held).
-  void clearState();
+  /// reset_core false: the pipeline reset itself (a health event); only the node's state follows.
+  void resetPipeline(const std::string& reason, bool reset_core = true);
+  /// Estimator (unless reset_core is false), map, path, trajectory and the input history
+  /// cleared (pipeline_mutex_ held).
+  void clearState(bool reset_core = true);
+  /// Logs a core health event (restore, reset, rejected scan); a core reset resets the node's
+  /// state too.
+  void onHealthEvent(const core::HealthEvent& event);
   void logInitStatus();
   /// Builds the pipeline once the extrinsic is known (at once, unless lidar/extrinsic_from_tf:
   /// then when TF has it). False while waiting (pipeline_mutex_ held).

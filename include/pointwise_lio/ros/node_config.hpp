@@ -39,10 +39,9 @@ struct NodeConfig {
   int max_pending_scans = 4;          ///<   and counted when input outpaces processing
   double input_timeout_s = 2.0;       ///< warn when a stream is silent this long
   // Input faults (input_monitor.hpp). Stamps are the header stamps, or arrival times with
-  // time_source: receive.
-  double clock_jump_back_s = 1.0;     ///< stamps going back more than this: reset (bag looped)
+  // time_source: receive. The reset thresholds are the core's health/clock_jump_back and
+  // health/max_imu_gap, which the node applies to the stamps before they reach the pipeline.
   double imu_gap_warn_s = 0.1;        ///< warn about an IMU gap longer than this
-  double imu_gap_reset_s = 2.0;       ///< reset after an IMU gap longer than this
   double imu_rate_drop = 0.5;         ///< warn when the IMU rate falls below this x nominal
   bool check_frames = true;           ///< warn once when a frame_id differs from *_frame
 
@@ -68,9 +67,7 @@ struct NodeConfig {
     v("max_pending_imu", max_pending_imu, "", "IMU samples waiting for the worker");
     v("max_pending_scans", max_pending_scans, "", "scans waiting for the worker");
     v("input_timeout", input_timeout_s, "s", "warn when an input is silent this long");
-    v("clock_jump_back", clock_jump_back_s, "s", "stamps going back more: reset (bag looped)");
     v("imu_gap_warn", imu_gap_warn_s, "s", "warn about IMU gaps longer than this");
-    v("imu_gap_reset", imu_gap_reset_s, "s", "reset after an IMU gap longer than this");
     v("imu_rate_drop", imu_rate_drop, "", "warn when the IMU rate falls below this x nominal");
     v("check_frames", check_frames, "", "warn when message frame_ids differ from *_frame");
   }

@@ -77,7 +77,7 @@ TEST(InputMonitor, ClockJumpBackResetsOnceAndCarriesOn) {
   InputVerdict v = monitor.checkImu(kT0, "imu_link");
   ASSERT_EQ(v.action, InputAction::kReset);
   EXPECT_TRUE(contains(v.message, "clock jumped back by 2.995 s on /imu")) << v.message;
-  EXPECT_TRUE(contains(v.message, "node/clock_jump_back")) << v.message;
+  EXPECT_TRUE(contains(v.message, "health/clock_jump_back")) << v.message;
   monitor.restart();  // what the node does after resetting the pipeline
   EXPECT_EQ(monitor.checkImu(kT0, "imu_link").action, InputAction::kAccept);
   const Feed after = feedImu(monitor, kT0 + 0.005, kT0 + 2.0, 200.0);
@@ -101,7 +101,7 @@ TEST(InputMonitor, ImuGapsWarnAt500msAndResetAt5s) {
   v = monitor.checkImu(resumed + 5.0, "imu_link");
   EXPECT_EQ(v.action, InputAction::kReset);
   EXPECT_TRUE(contains(v.message, "no IMU data on /imu for 5.00 s")) << v.message;
-  EXPECT_TRUE(contains(v.message, "node/imu_gap_reset = 2.0 s")) << v.message;
+  EXPECT_TRUE(contains(v.message, "health/max_imu_gap = 2.0 s")) << v.message;
   const InputMonitorCounters& c = monitor.counters();
   EXPECT_EQ(c.imu_gaps, 1u);
   EXPECT_EQ(c.imu_gap_resets, 1u);
