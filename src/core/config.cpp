@@ -138,6 +138,7 @@ void PipelineConfig::validate() const {
   filter.validate();
   map.validate();
   init.validate();
+  health.validate();
   require(odometry_every_n_points >= 0, "odometry_every_n_points", odometry_every_n_points,
           "an integer >= 0");
   require(max_lidar_wait_s > 0.0 && max_lidar_wait_s <= 5.0, "max_lidar_wait", max_lidar_wait_s,
