@@ -3,6 +3,7 @@
 
 #include <ros/serialization.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -18,6 +19,11 @@ struct RawPoints {
   std::vector<double> raw_time;  // only when the cloud has a time field
   std::vector<int> ring;         // only when the cloud has a ring field
 };
+
+// A ring id, or -1 (unknown: the azimuth timing skips it) when not finite or outside [0, 65535].
+int ringOf(double value) {
+  return std::isfinite(value) && value >= 0.0 && value <= 65535.0 ? static_cast<int>(value) : -1;
+}
 
 RawPoints readPoints(const sensor_msgs::PointCloud2& msg, const detail::CloudLayout& layout,
                      std::size_t& dropped) {
@@ -36,10 +42,16 @@ RawPoints readPoints(const sensor_msgs::PointCloud2& msg, const detail::CloudLay
       ++dropped;
       continue;
     }
-    point.intensity = layout.intensity.present ? layout.intensity.read(p) : 0.0f;
+    // A non-finite intensity keeps the point with intensity 0 (no scan output carries NaN).
+    const double intensity = layout.intensity.present ? layout.intensity.read(p) : 0.0;
+    point.intensity = std::isfinite(intensity) ? static_cast<float>(intensity) : 0.0f;
     raw.points.push_back(point);
     if (layout.time.present) raw.raw_time.push_back(t);
-    if (layout.ring.present) raw.ring.push_back(static_cast<int>(layout.ring.read(p)));
+    if (layout.ring.present) raw.ring.push_back(ringOf(layout.ring.read(p)));
+  }
+  // No usable ring id at all: the timing treats the cloud as one without a ring field.
+  if (std::all_of(raw.ring.begin(), raw.ring.end(), [](int ring) { return ring < 0; })) {
+    raw.ring.clear();
   }
   return raw;
 }

@@ -71,29 +71,44 @@ std::string bindField(const sensor_msgs::PointField& f, const sensor_msgs::Point
   return "";
 }
 
+// "data size N B does not match width x height x point_step", with the product when it fits.
+std::string sizeMismatch(const sensor_msgs::PointCloud2& msg, std::size_t expected_packed,
+                         bool row_step_differs) {
+  std::ostringstream out;
+  out << "data size " << msg.data.size() << " B does not match width " << msg.width
+      << " x height " << msg.height << " x point_step " << msg.point_step;
+  if (expected_packed == 0) {
+    out << " (more points than the data holds)";
+  } else {
+    out << " = " << expected_packed << " B";
+  }
+  if (row_step_differs) out << " (or row_step " << msg.row_step << " x height)";
+  return out.str();
+}
+
 std::string checkSizes(const sensor_msgs::PointCloud2& msg, CloudLayout& layout) {
   layout.width = msg.width;
   layout.height = msg.height;
   layout.point_step = msg.point_step;
-  layout.num_points = static_cast<std::size_t>(msg.width) * msg.height;
+  layout.num_points = static_cast<std::size_t>(msg.width) * msg.height;  // < 2^64: no wrap
   if (layout.num_points == 0) {
     return "empty cloud (width " + std::to_string(msg.width) + " x height " +
            std::to_string(msg.height) + ")";
   }
   if (msg.point_step == 0) return "point_step is 0";
+  // Refuse before any product can wrap: then num_points * point_step <= data size.
+  const std::size_t size = msg.data.size();
+  if (layout.num_points > size / msg.point_step) return sizeMismatch(msg, 0, false);
   const std::size_t packed = static_cast<std::size_t>(msg.width) * msg.point_step;
+  const std::size_t expected_packed = layout.num_points * msg.point_step;
   layout.row_step = msg.row_step >= packed ? msg.row_step : packed;
-  const std::size_t expected = layout.row_step * msg.height;
-  const std::size_t expected_packed = packed * msg.height;
-  if (msg.data.size() != expected && msg.data.size() != expected_packed) {
-    std::ostringstream out;
-    out << "data size " << msg.data.size() << " B does not match width " << msg.width
-        << " x height " << msg.height << " x point_step " << msg.point_step << " = "
-        << expected_packed << " B";
-    if (expected != expected_packed) out << " (or row_step " << msg.row_step << " x height)";
-    return out.str();
+  // row_step * height only when it cannot exceed the data (else it cannot match anyway).
+  const bool rows_fit = layout.row_step <= size / msg.height;
+  const std::size_t expected = rows_fit ? layout.row_step * msg.height : 0;
+  if (size != expected && size != expected_packed) {
+    return sizeMismatch(msg, expected_packed, !rows_fit || expected != expected_packed);
   }
-  if (msg.data.size() == expected_packed) layout.row_step = packed;
+  if (size == expected_packed) layout.row_step = packed;
   return "";
 }
 

@@ -16,6 +16,10 @@ void flatten(const YAML::Node& node, const std::string& prefix, const std::strin
              ParamTree& tree) {
   if (node.IsMap()) {
     for (const auto& item : node) {
+      if (!item.first.IsScalar()) {
+        throw ParamError("parameters from " + origin + ": key at line " +
+                         std::to_string(item.first.Mark().line + 1) + " is not a name");
+      }
       const std::string key = item.first.as<std::string>();
       flatten(item.second, prefix.empty() ? key : prefix + "/" + key, origin, tree);
     }

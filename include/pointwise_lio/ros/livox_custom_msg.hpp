@@ -259,7 +259,12 @@ struct BoundedIStream : ros::serialization::IStream {
 template <class P>
 std::string parseCustomMsg(const std::uint8_t* data, std::size_t size, LivoxCustomMsg<P>& msg) {
   msg = LivoxCustomMsg<P>();
-  if (data == nullptr && size > 0) return "Livox CustomMsg: no data";
+  // Below the fixed part (header seq, stamp, frame_id length; timebase, point_num, lidar_id,
+  // rsvd, points length) or no buffer at all: truncated, before the stream touches `data`.
+  constexpr std::size_t kFixedBytes = 4 + 8 + 4 + 8 + 4 + 1 + 3 + 4;
+  if (data == nullptr || size < kFixedBytes) {
+    return "Livox CustomMsg truncated (" + std::to_string(data == nullptr ? 0 : size) + " B)";
+  }
   if (size > std::numeric_limits<std::uint32_t>::max()) return "Livox CustomMsg over 4 GiB";
   livox_detail::BoundedIStream stream(data, static_cast<std::uint32_t>(size));
   try {

@@ -2,6 +2,8 @@
 // crashes or reads outside the buffer (run these under ASan to check the latter).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "cloud_builder.hpp"
@@ -44,6 +46,90 @@ TEST(CloudMalformed, DataSizeNotWidthHeightPointStep) {
   msg = goodCloud();
   msg.width = 200;
   expectRefused(msg, "does not match");
+}
+
+// Fuzzing finding F1 (test/fuzz/corpus/cloud/F1_cloud_size_product_wraps.bin): width 2^31 x
+// height 2^31 x point_step 4 wrapped to 0 = the data size; reserve() then threw out of convert().
+TEST(CloudMalformed, SizeProductThatWrapsIsRefused) {
+  CloudBuilder b({{"x", 1, 0}, {"y", 1, 1}, {"z", 1, 2}}, 4);
+  auto msg = b.build({}, 100.0);
+  msg.width = msg.height = 1u << 31;
+  msg.row_step = 0;
+  msg.data.clear();
+  CloudAdapter adapter(CloudInputConfig{});
+  CloudResult r;
+  EXPECT_NO_THROW(r = adapter.convert(msg));
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.error,
+            "data size 0 B does not match width 2147483648 x height 2147483648 x point_step 4 "
+            "(more points than the data holds)");
+  msg.data.assign(16, 1);  // still far too little, whatever row_step says
+  msg.row_step = 0xffffffffu;
+  EXPECT_NO_THROW(r = adapter.convert(msg));
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("data size 16 B does not match width 2147483648"), std::string::npos);
+}
+
+TEST(CloudMalformed, RowStepTimesHeightBeyondTheDataIsRefused) {
+  auto msg = goodCloud(4);
+  msg.height = 2;
+  msg.width = 2;
+  msg.row_step = 0xffffffffu;  // row_step x height far beyond the data
+  msg.data.push_back(0);         // 65 B: neither packed (64 B) nor row_step x height
+  expectRefused(msg, "data size 65 B does not match width 2 x height 2 x point_step 16 = 64 B "
+                     "(or row_step 4294967295 x height)");
+  msg.data.pop_back();  // packed: accepted, row_step ignored
+  CloudAdapter adapter(CloudInputConfig{});
+  EXPECT_TRUE(adapter.convert(msg).ok);
+}
+
+// Fuzzing finding F3 (corpus/cloud/F3_cloud_nan_intensity_kept.bin): a non-finite intensity
+// keeps the point, with intensity 0.
+TEST(CloudMalformed, NonFiniteIntensityBecomesZero) {
+  CloudBuilder b({{"x", F32, 0}, {"y", F32, 4}, {"z", F32, 8}, {"intensity", F32, 12}}, 16);
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<double> intensity = {std::nan(""), inf, -inf, 7.0};
+  std::vector<PointValues> values;
+  for (std::size_t i = 0; i < intensity.size(); ++i) {
+    values.push_back({5.0 + i, 1.0, 0.5, intensity[i]});
+  }
+  CloudInputConfig config;
+  config.lidar_kind = "solid_state";
+  CloudAdapter adapter(config);
+  const CloudResult r = adapter.convert(b.build(values, 100.0));
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.dropped_invalid, 0u);
+  ASSERT_EQ(r.scan.points.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_FLOAT_EQ(r.scan.points[i].intensity, i == 3 ? 7.0f : 0.0f) << "point " << i;
+    EXPECT_FLOAT_EQ(r.scan.points[i].p_lidar.x(), 5.0f + i);
+  }
+}
+
+// Fuzzing finding F4 (corpus/cloud/F4_cloud_ring_float_to_int_overflow.bin): a float ring of
+// 4.17e9 was cast to int (undefined). Ring ids that are not finite or outside [0, 65535] are
+// unknown; a cloud with no usable ring id is timed as one without a ring field, here a
+// counter-clockwise sweep (the ring-less default direction would be clockwise).
+TEST(CloudMalformed, RingOutOfRangeIsUnknown) {
+  const double period = 0.1, stamp = 100.0;
+  CloudBuilder b({{"x", F32, 0}, {"y", F32, 4}, {"z", F32, 8}, {"ring", F32, 12}}, 16);
+  const auto sweep = test::makeSweep(4, 1000, period);
+  const std::vector<double> bad_rings = {4.17e9, std::nan(""), -1.0, 70000.0};
+  std::vector<PointValues> values;
+  for (std::size_t i = 0; i < sweep.size(); ++i) {
+    const auto& s = sweep[i];  // mirrored in y: counter-clockwise
+    values.push_back({s.p.x(), -s.p.y(), s.p.z(), bad_rings[i % bad_rings.size()]});
+  }
+  CloudAdapter adapter(CloudInputConfig{});
+  const CloudResult r = adapter.convert(b.build(values, stamp));
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.decision.mode, CloudTimeDecision::Mode::kAzimuth);
+  ASSERT_EQ(r.scan.points.size(), sweep.size());
+  double max_error = 0.0;
+  for (std::size_t i = 0; i < sweep.size(); ++i) {
+    max_error = std::max(max_error, std::abs(r.scan.points[i].t - (stamp + sweep[i].t_rel)));
+  }
+  EXPECT_LT(max_error, 1e-5);
 }
 
 TEST(CloudMalformed, PointStepSmallerThanTheFields) {

@@ -90,6 +90,20 @@ TEST(LivoxAdapter, PointCloud2ThroughShapeShifter) {
   EXPECT_NEAR(r.scan.points[99].t, 50.099, 1e-6);
 }
 
+// Fuzzing finding F2: no buffer, or less than the fixed header, is "truncated" before the
+// stream is touched (UBSan reported an offset applied to a null pointer).
+TEST(LivoxAdapter, NullOrShortBufferIsTruncated) {
+  livox2::CustomMsg msg;
+  EXPECT_EQ(parseCustomMsg(nullptr, 0, msg), "Livox CustomMsg truncated (0 B)");
+  EXPECT_EQ(parseCustomMsg(nullptr, 64, msg), "Livox CustomMsg truncated (0 B)");
+  const std::vector<std::uint8_t> bytes(35, 0);  // one byte short of the fixed part
+  EXPECT_EQ(parseCustomMsg(bytes.data(), bytes.size(), msg), "Livox CustomMsg truncated (35 B)");
+  CloudAdapter adapter(CloudInputConfig{});
+  const CloudResult r = adapter.convertLivox(nullptr, 0);
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.error, "Livox CustomMsg truncated (0 B)");
+}
+
 TEST(LivoxAdapter, OtherTypesAreRefusedByName) {
   std_msgs::Header header;
   CloudAdapter adapter(CloudInputConfig{});

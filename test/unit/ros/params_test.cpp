@@ -124,6 +124,26 @@ TEST(Params, FileErrorsAreClear) {
   EXPECT_NO_THROW(tree.mergeYamlText("", "empty.yaml"));
 }
 
+// Fuzzing finding F5 (test/fuzz/corpus/config/F5_config_non_scalar_key.yaml).
+TEST(Params, NonScalarKeyIsRefusedWithItsLine) {
+  ParamTree tree;
+  bool param_error = false;
+  std::string what;
+  try {
+    tree.mergeYamlText("lidar:\n  [a, b]: 1\n", "keys.yaml");
+  } catch (const ParamError& e) {
+    param_error = true;
+    what = e.what();
+  } catch (const std::exception& e) {
+    what = e.what();
+  }
+  EXPECT_TRUE(param_error) << "not a ParamError: " << what;
+  EXPECT_EQ(what, "parameters from keys.yaml: key at line 2 is not a name");
+  EXPECT_NE(errorOf([&] { tree.mergeYamlText("{a: 1}: 2\n", "map_key.yaml"); })
+                .find("map_key.yaml: key at line 1 is not a name"),
+            std::string::npos);
+}
+
 TEST(Params, ValidationNamesTheParameter) {
   ParamTree tree;
   tree.set("imu/saturation_margin=2");
