@@ -23,10 +23,10 @@ DEFINITIONS = """\
 - **fused pts/s**: points that went into a point-to-plane update per data second
   (`points_fused` / `duration_s`).
 - **peak RSS**: `run_bag`'s own peak, VmHWM from `/proc/<pid>/status` at the last 0.5 s
-  sample (it misses only writing map.pcd at the end). Not `peak_rss_mb` of `stats.json`
-  (getrusage ru_maxrss): Linux carries ru_maxrss over exec() and a process forked from this
-  Python script starts with the script's RSS, so that figure is the benchmark's own memory
-  (~70-95 MB), not the runner's. **RSS growth**: VmRSS of the `run_bag` process sampled from `/proc/<pid>/status` every 0.5 s by this script,
+  sample (it misses only writing map.pcd at the end). `peak_rss_mb` of `stats.json` is the
+  runner's VmHWM at its end; builds before 2026-12-13 reported getrusage ru_maxrss there, which
+  Linux carries over exec(), so a runner forked from this Python script reported the script's
+  ~70-95 MB. **RSS growth**: VmRSS of the `run_bag` process sampled from `/proc/<pid>/status` every 0.5 s by this script,
   at the end of the run minus at the first data minute (half the run when it is shorter than
   two minutes). The data time of a sample is estimated from the offset of the runner's read
   position in the bag (`pos` in `/proc/<pid>/fdinfo/<fd>`) as a fraction of the bag size

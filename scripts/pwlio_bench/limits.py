@@ -73,9 +73,9 @@ def long_text(long_results, recordings):
                     _f(f["peak_rss_mb"], "{:.1f} MB"), _f(f.get("map_points")),
                     _f(f["ate_rmse_m"], "{:.3f}"), f["path_m"] or 0.0, f["cpu_s_per_s"])
             + tum_note(f)
-            + " The runner's own `peak_rss_mb` ({:.0f} MB, getrusage ru_maxrss) is not its peak: "
-            "Linux keeps ru_maxrss across exec(), so it holds the RSS of the benchmark's Python "
-            "process the runner was forked from (see Definitions).".format(
+            + " The runner's own `peak_rss_mb` in stats.json: {:.0f} MB (run_bag now reads its "
+            "VmHWM; older builds reported getrusage ru_maxrss, which Linux keeps across exec(), "
+            "i.e. the RSS of the Python process the runner was forked from).".format(
                 f.get("runner_peak_rss_mb") or 0.0)
             + _opening_note(series)
             + "\n\nrun_bag's memory over the run (0.5 s /proc samples):\n\n"

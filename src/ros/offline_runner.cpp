@@ -10,7 +10,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <ctime>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -61,8 +63,15 @@ double cpuSeconds() {
          1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
 }
 
+/// This process's own peak RSS (VmHWM). Not getrusage's ru_maxrss: Linux carries that across
+/// exec(), so a runner started from a large parent (e.g. a Python script) would report the parent.
 double peakRssMb() {
-  rusage usage{};
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::strtod(line.c_str() + 6, nullptr) / 1024.0;
+  }
+  rusage usage{};  // no /proc: the rusage figure is the best there is
   getrusage(RUSAGE_SELF, &usage);
   return usage.ru_maxrss / 1024.0;  // Linux: KiB
 }
