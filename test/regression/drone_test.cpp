@@ -21,7 +21,8 @@ TEST(RegressionDrone, AviaCampusThirtySecondsAccelInG) {
   const RunScore s = runPipeline(rec, setupConfig("livox_avia", rec));
   printScore("drone 30 s", s);
   // Measured (seeds 1 / 2 / 3, PWLIO_REGRESSION_SEED): ATE 21.4 / 39.9 / 21.4 mm, max 36.5 / 59.9
-  // / 39.8 mm, final (unaligned) 41 / 97 / 81 mm over ~130 m; 4730 fused points per scan.
+  // / 39.8 mm, final (unaligned) 41 / 97 / 81 mm over ~130 m; 4730 fused points per scan (before
+  // the speed defaults of docs/SPEED.md; with them, seed 1: ATE 15.5 mm, 3564 fused per scan).
   EXPECT_GE(s.scans, 298u);
   EXPECT_GT(s.points_fused, 2000u * s.scans);  // a collapse, not tuning
   EXPECT_LT(s.ate_m, 0.08) << "ATE RMSE after SE(3) alignment";

@@ -1,5 +1,5 @@
 // Handheld Livox Mid-360 (360 deg non-repetitive pattern, accelerometer in g) walking the
-// simulated warehouse, run with the shipped config/livox_mid360.yaml (downsample_voxel 0.4 m)
+// simulated warehouse, run with the shipped config/livox_mid360.yaml
 // merged with the recording's parameters (setup_config.hpp).
 #include <gtest/gtest.h>
 
@@ -21,7 +21,8 @@ TEST(RegressionMid360, HandheldWarehouseThirtySecondsAccelInG) {
   const RunScore s = runPipeline(rec, setupConfig("livox_mid360", rec));
   printScore("mid360 30 s", s);
   // Measured (seeds 1 / 2 / 3, PWLIO_REGRESSION_SEED): ATE 2.6 / 8.0 / 2.2 mm, max 6.2 / 15.4 /
-  // 4.6 mm, final (unaligned) 12 / 88 / 19 mm over ~35 m; 4130 fused points per scan.
+  // 4.6 mm, final (unaligned) 12 / 88 / 19 mm over ~35 m; 4130 fused points per scan (before
+  // the speed defaults of docs/SPEED.md; with them, seed 1: ATE 3.1 mm, 3116 fused per scan).
   EXPECT_GE(s.scans, 298u);
   EXPECT_GT(s.points_fused, 2000u * s.scans);  // a collapse, not tuning
   EXPECT_LT(s.ate_m, 0.02) << "ATE RMSE after SE(3) alignment";
