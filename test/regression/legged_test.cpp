@@ -22,7 +22,7 @@ TEST(RegressionLegged, Vlp16WarehouseThirtySeconds) {
   // Measured with the VLP-16 tuning of d058d83 (knn 12, map voxel 0.25 m, 2800 points per scan),
   // seeds 1 / 2 / 3 (PWLIO_REGRESSION_SEED): ATE 2.6 / 4.7 / 3.4 mm, max 8.5 / 11.5 / 9.0 mm, final
   // (unaligned) 40 / 89 / 33 mm over ~27 m; 2300 fused points per scan. (Before it: ATE 5.4-7.0
-  // mm, final 28-146 mm.)
+  // mm, final 28-146 mm.) With init/static_gravity_std 0.05 (e5f30f6): ATE 2.0 / 1.8 / 2.3 mm.
   EXPECT_GE(s.scans, 298u);
   EXPECT_GT(s.points_fused, 1500u * s.scans);
   EXPECT_LT(s.ate_m, 0.012) << "ATE RMSE after SE(3) alignment";
