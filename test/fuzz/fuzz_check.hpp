@@ -47,7 +47,7 @@ inline void checkResult(const ros1::CloudResult& r, const AdapterSetup& setup) {
   for (const auto& p : r.scan.points) {
     if (!p.p_lidar.allFinite()) fail("non-finite point", r);
     if (!std::isfinite(p.t)) fail("non-finite point time", r);
-    if (!std::isfinite(p.intensity) && !skipKnown()) fail("non-finite intensity (F3)", r);
+    if (!std::isfinite(p.intensity)) fail("non-finite intensity (F3, fixed)", r);
     const double range = p.p_lidar.norm();
     if (range < setup.min_range_m || range > setup.max_range_m) fail("point outside range", r);
   }

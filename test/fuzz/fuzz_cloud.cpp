@@ -67,8 +67,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     fuzzOne(data, size);
   } catch (const std::exception&) {
-    // The adapter must not throw (the node would die in its callback). F1: a width x height x
-    // point_step product that wraps around passes the size check and reserve() throws.
+    // The adapter must not throw (the node would die in its callback). F1 (fixed: a
+    // width x height x point_step product that wrapped around passed the size check and
+    // reserve() threw) is in the corpus; --skip-known is kept for future open findings.
     if (!fz::skipKnown()) throw;
   }
   return 0;
