@@ -8,6 +8,7 @@
 #include <random>
 
 #include "pointwise_lio/core/ikd_tree.hpp"
+#include "knn_reference.hpp"
 
 namespace pointwise_lio::core {
 namespace {
@@ -20,18 +21,7 @@ IkdTreeConfig noThinning() {
   return c;
 }
 
-// The reference: every squared distance within the bound (same float expression as the
-// tree's), sorted, the first k.
-std::vector<float> bruteKnn(const Cloud& cloud, const Eigen::Vector3f& q, int k, float max_d) {
-  std::vector<float> d2;
-  for (const auto& p : cloud) {
-    const float d = (p - q).squaredNorm();
-    if (d <= max_d * max_d) d2.push_back(d);
-  }
-  std::sort(d2.begin(), d2.end());
-  if (d2.size() > static_cast<std::size_t>(k)) d2.resize(k);
-  return d2;
-}
+using test::bruteKnn;
 
 // Exact comparison: the same distances (bit for bit), each returned point at its distance and
 // present in the cloud, nearest first.

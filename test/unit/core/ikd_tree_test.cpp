@@ -12,6 +12,8 @@
 #include <thread>
 #include <tuple>
 
+#include "knn_reference.hpp"
+
 namespace pointwise_lio::core {
 namespace {
 
@@ -52,16 +54,7 @@ Cloud planarCloud(std::size_t n, std::mt19937& rng) {
   return c;
 }
 
-std::vector<float> bruteKnn(const Cloud& cloud, const Eigen::Vector3f& q, int k, float max_d) {
-  std::vector<float> d2;
-  for (const auto& p : cloud) {
-    const float d = (p - q).squaredNorm();
-    if (d <= max_d * max_d) d2.push_back(d);
-  }
-  std::sort(d2.begin(), d2.end());
-  if (d2.size() > static_cast<std::size_t>(k)) d2.resize(k);
-  return d2;
-}
+using test::bruteKnn;
 
 // Compares the tree's knn with brute force over the tree's own live points and `expected`.
 void expectKnnMatches(const IkdTree& tree, const Cloud& expected, std::mt19937& rng, float extent,
