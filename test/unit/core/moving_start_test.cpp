@@ -12,13 +12,7 @@
 namespace pointwise_lio::core {
 namespace {
 
-PipelineConfig testConfig() {
-  PipelineConfig c;
-  c.lidar.extrinsic_translation = {0.0, 0.0, 0.1};
-  c.imu.gyro_noise_rad_s = 0.005;
-  c.imu.accel_noise_m_s2 = 0.05;
-  return c;
-}
+PipelineConfig testConfig() { return test::syntheticWorldConfig(); }
 
 struct StartResult {
   InitStatus status;

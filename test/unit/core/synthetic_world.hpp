@@ -11,10 +11,21 @@
 #include <random>
 #include <vector>
 
+#include "pointwise_lio/core/config.hpp"
 #include "pointwise_lio/core/so3.hpp"
 #include "pointwise_lio/core/types.hpp"
 
 namespace pointwise_lio::core::test {
+
+/// The pipeline config the synthetic-world tests run with: the world's LiDAR 0.1 m above the
+/// IMU and its IMU noise.
+inline PipelineConfig syntheticWorldConfig() {
+  PipelineConfig c;
+  c.lidar.extrinsic_translation = {0.0, 0.0, 0.1};
+  c.imu.gyro_noise_rad_s = 0.005;
+  c.imu.accel_noise_m_s2 = 0.05;
+  return c;
+}
 
 struct Pose {
   Eigen::Matrix3d R_world_imu = Eigen::Matrix3d::Identity();
