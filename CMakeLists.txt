@@ -32,6 +32,7 @@ endif()
 
 include(cmake/core.cmake)         # pointwise_lio_core + its unit tests and benchmarks
 include(cmake/sim.cmake)          # pointwise_lio_sim (+ the simulate CLI under catkin)
+include(cmake/backend.cmake)      # pointwise_lio_backend: loop closure + pose graph (Ceres)
 include(cmake/regression.cmake OPTIONAL)  # ROS-free regression tests on simulated runs
 # Estimator tests on simulated runs (online extrinsic, moving start): core + simulator, no ROS.
 if(TARGET pointwise_lio_sim)

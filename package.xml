@@ -29,6 +29,8 @@
   <depend>diagnostic_updater</depend>
   <depend>diagnostic_msgs</depend>
   <depend>eigen</depend>
+  <depend>libceres-dev</depend>
+  <depend>geographiclib</depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>roslaunch</test_depend>

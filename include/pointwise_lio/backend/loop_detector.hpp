@@ -1,0 +1,83 @@
+// Loop detection: for each new keyframe, candidates from (a) a radius search over the current
+// (corrected) keyframe positions, excluding the last min_time_gap seconds, and (b) Scan Context
+// over all older keyframes, which still finds a revisit when drift has moved the position far
+// away. Each candidate is verified by point-to-plane ICP of the keyframe against a submap of
+// the candidate's neighbours; fitness, overlap and the size of the correction decide.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include "pointwise_lio/backend/registration.hpp"
+#include "pointwise_lio/backend/scan_context.hpp"
+#include "pointwise_lio/backend/types.hpp"
+
+namespace pointwise_lio::backend {
+
+struct LoopConfig {
+  bool enable = true;
+  double search_radius_m = 10.0;     ///< radius search around the keyframe's corrected position
+  double min_time_gap_s = 30.0;      ///< a candidate is at least this much older
+  bool scan_context = true;          ///< also search with the Scan Context descriptor
+  int submap_keyframes = 10;         ///< target = candidate +- this many keyframes
+  double max_fitness_rmse_m = 0.1;   ///< verified loop: RMSE of inliers at most
+  double min_overlap = 0.5;          ///< verified loop: inlier fraction at least
+  /// A loop whose correction (ICP result against the current estimate) is larger than this is
+  /// rejected unless it came from Scan Context with a drift this large plausible (m).
+  double max_correction_m = 20.0;
+  double min_interval_s = 2.0;       ///< at most one accepted loop per this much time
+  ScanContextConfig descriptor;
+  IcpConfig icp;
+
+  template <class V>
+  void visit(V& v) {
+    v("enable", enable, "", "detect loops");
+    v("search_radius", search_radius_m, "m", "radius of the position search");
+    v("min_time_gap", min_time_gap_s, "s", "youngest candidate age");
+    v("scan_context", scan_context, "", "also search with Scan Context");
+    v("submap_keyframes", submap_keyframes, "", "keyframes on each side in the ICP target");
+    v("max_fitness", max_fitness_rmse_m, "m", "largest inlier RMSE of an accepted loop");
+    v("min_overlap", min_overlap, "", "smallest inlier fraction of an accepted loop");
+    v("max_correction", max_correction_m, "m", "largest correction a loop may make");
+    v("min_interval", min_interval_s, "s", "shortest time between accepted loops");
+    v.section("scan_context", descriptor);
+    v.section("icp", icp);
+  }
+  void validate() const;
+};
+
+struct LoopDetectorStats {
+  std::size_t queries = 0;
+  std::size_t candidates_radius = 0;
+  std::size_t candidates_scan_context = 0;
+  std::size_t icp_runs = 0;
+  std::size_t accepted = 0;
+  std::size_t rejected_fitness = 0;   ///< ICP did not converge, RMSE or overlap failed
+  std::size_t rejected_correction = 0;
+};
+
+class LoopDetector {
+ public:
+  explicit LoopDetector(LoopConfig config);
+
+  /// Registers keyframe `kf` (computes its descriptor; the keyframe is kept by the caller).
+  void addKeyframe(const Keyframe& kf);
+
+  /// Looks for a loop of the newest added keyframe. `keyframes` are all keyframes by id
+  /// (keyframes[i].id == i) and `T_map_imu` their current corrected poses, same indexing.
+  std::optional<LoopClosure> detect(const std::vector<Keyframe>& keyframes,
+                                    const std::vector<Eigen::Isometry3d>& T_map_imu);
+
+  const LoopDetectorStats& stats() const { return stats_; }
+  const LoopConfig& config() const { return config_; }
+  void reset();
+
+ private:
+  LoopConfig config_;
+  std::vector<ScanContextDescriptor> descriptors_;  ///< by keyframe id
+  LoopDetectorStats stats_;
+  double last_accepted_t_ = -1e300;
+};
+
+}  // namespace pointwise_lio::backend
