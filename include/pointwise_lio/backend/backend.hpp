@@ -29,6 +29,8 @@ struct GpsConfig {
   double max_horizontal_sigma_m = 5.0;
   /// Floor on the fix covariance (m std), for receivers that report it too small.
   double min_sigma_m = 0.05;
+  /// Std used for a fix that carries no covariance (NavSatFix COVARIANCE_TYPE_UNKNOWN) (m).
+  double default_sigma_m = 2.0;
   /// T_map_enu is initialised once the fixes span this distance (m); no GPS factor before.
   double min_alignment_distance_m = 10.0;
   /// A fix is tied to the odometry only when a pose exists within this time of it (s).
@@ -40,6 +42,7 @@ struct GpsConfig {
     v("lever_arm", lever_arm, "m", "antenna position in the IMU frame [x, y, z]");
     v("max_horizontal_sigma", max_horizontal_sigma_m, "m", "ignore fixes less certain than this");
     v("min_sigma", min_sigma_m, "m", "floor on the fixes' std");
+    v("default_sigma", default_sigma_m, "m", "std of a fix without covariance");
     v("min_alignment_distance", min_alignment_distance_m, "m",
       "fixes must span this before GPS factors are used");
     v("max_time_offset", max_time_offset_s, "s", "largest fix-to-pose time difference");
