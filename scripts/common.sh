@@ -22,3 +22,19 @@ pwlio_source_ws() {
 pwlio_bin() {  # path of an executable built in the workspace
   echo "$PWLIO_WS/devel/lib/pointwise_lio/$1"
 }
+
+# Installs the given Debian packages that are not installed yet (idempotent, non-interactive,
+# sudo when not root). Used by setup (everything) and fuzz (clang, only when fuzzing).
+pwlio_install_missing() {
+  local missing=() pkg status
+  for pkg in "$@"; do
+    status="$(dpkg-query -W -f='${db:Status-Status}' "$pkg" 2>/dev/null || true)"
+    [ "$status" = "installed" ] || missing+=("$pkg")
+  done
+  [ ${#missing[@]} -gt 0 ] || return 0
+  echo "installing ${#missing[@]} Debian packages: ${missing[*]}"
+  local sudo=""
+  if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+}
