@@ -3,6 +3,7 @@
 // its own IMU frame) for loop verification, the descriptor and the global map.
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <vector>
 
@@ -27,6 +28,15 @@ struct KeyframeConfig {
   }
   void validate() const;  ///< throws core::ConfigError naming the parameter
 };
+
+/// Keeps, per voxel of edge `voxel_m`, the point nearest the voxel centre, in the order of the
+/// voxels' first points (deterministic). voxel_m <= 0: a copy of all points.
+std::vector<Eigen::Vector3f> voxelDownsamplePoints(const std::vector<Eigen::Vector3f>& points,
+                                                   double voxel_m);
+
+/// At most `max_points` (0: all) of `points`, spread evenly over their order.
+std::vector<Eigen::Vector3f> evenSubsetPoints(std::vector<Eigen::Vector3f> points,
+                                              std::size_t max_points);
 
 class KeyframeSelector {
  public:
