@@ -17,16 +17,18 @@ namespace pointwise_lio::backend {
 
 struct LoopConfig {
   bool enable = true;
-  double search_radius_m = 10.0;     ///< radius search around the keyframe's corrected position
-  double min_time_gap_s = 30.0;      ///< a candidate is at least this much older
-  bool scan_context = true;          ///< also search with the Scan Context descriptor
-  int submap_keyframes = 10;         ///< target = candidate +- this many keyframes
-  double max_fitness_rmse_m = 0.1;   ///< verified loop: RMSE of inliers at most
-  double min_overlap = 0.5;          ///< verified loop: inlier fraction at least
+  double search_radius_m = 10.0;    ///< radius search around the keyframe's corrected position
+  double min_time_gap_s = 30.0;     ///< a candidate is at least this much older
+  bool scan_context = true;         ///< also search with the Scan Context descriptor
+  int submap_keyframes = 10;        ///< target = candidate +- this many keyframes
+  double max_fitness_rmse_m = 0.1;  ///< verified loop: RMSE of inliers at most
+  double min_overlap = 0.5;         ///< verified loop: inlier fraction at least
   /// A loop whose correction (ICP result against the current estimate) is larger than this is
   /// rejected unless it came from Scan Context with a drift this large plausible (m).
   double max_correction_m = 20.0;
-  double min_interval_s = 2.0;       ///< at most one accepted loop per this much time
+  double min_interval_s = 2.0;  ///< at most one accepted loop per this much time
+  int radius_candidates = 3;    ///< nearest keyframes of the radius search verified
+  int max_verifications = 4;    ///< ICP runs per query at most (radius first)
   ScanContextConfig descriptor;
   IcpConfig icp;
 
@@ -41,6 +43,8 @@ struct LoopConfig {
     v("min_overlap", min_overlap, "", "smallest inlier fraction of an accepted loop");
     v("max_correction", max_correction_m, "m", "largest correction a loop may make");
     v("min_interval", min_interval_s, "s", "shortest time between accepted loops");
+    v("radius_candidates", radius_candidates, "", "nearest radius-search keyframes verified");
+    v("max_verifications", max_verifications, "", "ICP runs per keyframe at most");
     v.section("scan_context", descriptor);
     v.section("icp", icp);
   }
@@ -53,8 +57,11 @@ struct LoopDetectorStats {
   std::size_t candidates_scan_context = 0;
   std::size_t icp_runs = 0;
   std::size_t accepted = 0;
-  std::size_t rejected_fitness = 0;   ///< ICP did not converge, RMSE or overlap failed
+  std::size_t rejected_fitness = 0;  ///< ICP did not converge, RMSE or overlap failed
   std::size_t rejected_correction = 0;
+  std::size_t skipped_interval = 0;  ///< queries within min_interval of the last accepted loop
+  double last_detect_ms = 0.0;       ///< wall time of the last detect() call
+  double total_detect_ms = 0.0;      ///< wall time of all detect() calls
 };
 
 class LoopDetector {
@@ -75,7 +82,18 @@ class LoopDetector {
 
  private:
   LoopConfig config_;
+  struct Candidate;
+  std::vector<Candidate> radiusCandidates(const std::vector<Keyframe>& keyframes,
+                                          const std::vector<Eigen::Isometry3d>& T_map_imu) const;
+  std::vector<Candidate> scanContextCandidates(const std::vector<Keyframe>& keyframes) const;
+  std::optional<LoopClosure> verify(const Candidate& candidate,
+                                    const std::vector<Keyframe>& keyframes,
+                                    const std::vector<Eigen::Isometry3d>& T_map_imu);
+  std::optional<LoopClosure> detectImpl(const std::vector<Keyframe>& keyframes,
+                                        const std::vector<Eigen::Isometry3d>& T_map_imu);
+
   std::vector<ScanContextDescriptor> descriptors_;  ///< by keyframe id
+  int newest_id_ = -1;                              ///< the keyframe detect() looks at
   LoopDetectorStats stats_;
   double last_accepted_t_ = -1e300;
 };

@@ -12,11 +12,11 @@ namespace pointwise_lio::backend {
 struct ScanContextConfig {
   int rings = 20;
   int sectors = 60;
-  double max_radius_m = 40.0;     ///< points beyond are ignored
+  double max_radius_m = 40.0;  ///< points beyond are ignored
   /// Heights are measured from this far below the sensor, so that bins are positive (m).
   double height_offset_m = 2.0;
-  int ring_key_candidates = 10;   ///< nearest ring keys compared in full
-  double max_distance = 0.25;     ///< accept a descriptor match at or below this (0..1)
+  int ring_key_candidates = 10;  ///< nearest ring keys compared in full
+  double max_distance = 0.25;    ///< accept a descriptor match at or below this (0..1)
 
   template <class V>
   void visit(V& v) {
@@ -31,8 +31,8 @@ struct ScanContextConfig {
 };
 
 struct ScanContextDescriptor {
-  Eigen::MatrixXf bins;       ///< rings x sectors, max height + offset (0: empty bin)
-  Eigen::VectorXf ring_key;   ///< per ring: fraction of occupied sectors
+  Eigen::MatrixXf bins;      ///< rings x sectors, max height + offset (0: empty bin)
+  Eigen::VectorXf ring_key;  ///< per ring: fraction of occupied sectors
 };
 
 /// Builds the descriptor from points in a gravity-aligned frame centred on the sensor
