@@ -9,7 +9,9 @@ namespace pointwise_lio::backend {
 
 class LocalEnu {
  public:
-  /// Origin in degrees and metres.
+  /// Origin in degrees and metres; throws std::invalid_argument when not finite or when
+  /// |latitude| > 90. Points far from the origin keep full accuracy (exact geodetic<->ECEF
+  /// conversion, no flat-earth approximation).
   LocalEnu(double latitude_deg, double longitude_deg, double altitude_m);
   ~LocalEnu();
   LocalEnu(LocalEnu&&) noexcept;

@@ -2,16 +2,22 @@
 // Nodes are keyframe poses T_map_imu. Factors:
 //  - relative poses (odometry between consecutive keyframes, loop closures; loops with a
 //    robust loss) with a 6x6 information in [rotation (rad), translation (m)] of the later
-//    pose in the earlier frame's tangent space: r = Log(T_ij_meas^-1 * T_i^-1 * T_j);
+//    pose in the earlier frame's tangent space: with T_e = T_ij_meas^-1 * T_i^-1 * T_j,
+//    e = [Log(R_e); p_e] (the SO(3) x R^3 tangent, equal to the SE(3) Log to first order),
+//    r = U e with U^T U = information. So the information is that of the error rotation
+//    vector and the translation error both expressed in the frame of the measured pose j;
 //  - a gravity prior per node: the up direction seen by the filter (R_odom_imu^T z) stays
 //    the up direction of the corrected pose (roll and pitch are observable, yaw is not);
 //  - GPS positions: the antenna position of a node (plus an odometry offset to the fix time)
 //    equals T_map_enu * p_enu, with T_map_enu a yaw + translation estimated with the graph.
-// The first node is held fixed.
+// The first node added is held fixed (it anchors the map frame; with GPS, T_map_enu is
+// estimated instead). Invalid input (unknown node, non-SPD information or covariance,
+// non-finite pose, duplicate id) throws std::invalid_argument.
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstddef>
 #include <memory>
 #include <vector>
 
@@ -21,18 +27,26 @@ namespace pointwise_lio::backend {
 
 struct PoseGraphConfig {
   int max_iterations = 50;
-  double loop_robust_scale = 1.0;        ///< Cauchy loss scale of loop residuals (whitened)
-  double odometry_min_rotation_sigma_rad = 1e-3;   ///< floor of odometry edge std
+  /// Cauchy scale of loop residuals (whitened). A loop whose closure asks more of the odometry
+  /// than ~scale^2 log(residual) in whitened cost is let go: 1 drops true loops after a few
+  /// metres of drift (measured, pose_graph_loop_test); 3 keeps them and still rejects false ones.
+  double loop_robust_scale = 3.0;
+  /// Graduated robust loss: optimize() first solves with the loop Cauchy scale 4^n times
+  /// larger and shrinks it by 4 per stage down to loop_robust_scale (n + 1 solves; 0: one).
+  int loop_robust_stages = 3;
+  double odometry_min_rotation_sigma_rad = 1e-3;  ///< floor of odometry edge std
   double odometry_min_translation_sigma_m = 1e-2;
   /// Drift the odometry edges allow per metre travelled (added to the filter's covariance).
   double odometry_drift_per_m = 0.01;
-  double gravity_prior_sigma_rad = 0.01; ///< std of roll/pitch of each node (<= 0: no prior)
-  double gps_robust_scale = 3.0;         ///< Huber scale of GPS residuals (whitened)
+  double gravity_prior_sigma_rad = 0.01;  ///< std of roll/pitch of each node (<= 0: no prior)
+  double gps_robust_scale = 3.0;          ///< Huber scale of GPS residuals (whitened)
 
   template <class V>
   void visit(V& v) {
     v("max_iterations", max_iterations, "", "Ceres iterations per optimisation");
     v("loop_robust_scale", loop_robust_scale, "", "Cauchy scale of loop edges (whitened units)");
+    v("loop_robust_stages", loop_robust_stages, "",
+      "graduated loss: first solve with the loop scale 4^n larger, then shrink (0: off)");
     v("odometry_min_rotation_sigma", odometry_min_rotation_sigma_rad, "rad",
       "floor of the odometry edges' rotation std");
     v("odometry_min_translation_sigma", odometry_min_translation_sigma_m, "m",
@@ -51,7 +65,16 @@ struct PoseGraphSummary {
   double initial_cost = 0.0;
   double final_cost = 0.0;
   double solve_ms = 0.0;
+  bool usable = false;               ///< Ceres' IsSolutionUsable (also true after max_iterations)
+  std::size_t gps_factors_used = 0;  ///< GPS factors in the problem (need T_map_enu)
 };
+
+/// Closed-form T_map_enu (yaw about z + translation) minimising sum |T * p_enu - p_map|^2 over
+/// matched positions (e.g. antenna positions of nodes and their fixes). Returns false when
+/// there are fewer than 2 pairs or the horizontal spread is below min_spread_m (yaw unknown).
+bool estimateMapFromEnu(const std::vector<Eigen::Vector3d>& p_map,
+                        const std::vector<Eigen::Vector3d>& p_enu, Eigen::Isometry3d* T_map_enu,
+                        double min_spread_m = 1.0);
 
 class PoseGraph {
  public:
@@ -59,6 +82,8 @@ class PoseGraph {
   ~PoseGraph();
   PoseGraph(const PoseGraph&) = delete;
   PoseGraph& operator=(const PoseGraph&) = delete;
+  PoseGraph(PoseGraph&&) noexcept;
+  PoseGraph& operator=(PoseGraph&&) noexcept;
 
   /// Adds node `id` (ids need not be contiguous) with its initial estimate.
   void addNode(int id, const Eigen::Isometry3d& T_map_imu);
@@ -72,7 +97,8 @@ class PoseGraph {
   /// the lever arm) was at p_enu with the given covariance.
   void addGps(int id, const Eigen::Vector3d& p_node_antenna, const Eigen::Vector3d& p_enu,
               const Eigen::Matrix3d& covariance_enu);
-  /// Initial T_map_enu (yaw about z + translation); GPS factors need one before optimise().
+  /// Initial T_map_enu (yaw about z + translation; a tilt is dropped). GPS factors added
+  /// before it wait and enter the problem when it is set; later calls only reset the value.
   void setMapFromEnu(const Eigen::Isometry3d& T_map_enu);
   bool hasMapFromEnu() const;
 
