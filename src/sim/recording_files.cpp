@@ -50,6 +50,31 @@ std::string rotationRowMajor(const Eigen::Quaterniond& q) {
 
 std::string quoted(const std::string& s) { return "\"" + s + "\""; }
 
+/// The GPS receiver: topic, rate, noise, outages, the geodetic origin of the world frame, the
+/// world's heading in ENU and the antenna lever arm.
+void writeGpsMeta(std::ofstream& out, const Recording& rec) {
+  const GpsSimConfig& g = rec.config.gps;
+  out << "gps:\n  enable: " << (g.enable ? "true" : "false") << "\n";
+  if (!g.enable) return;
+  out << "  topic: /gps/fix\n  frame: gps_link\n  message_type: sensor_msgs/NavSatFix\n"
+      << "  fixes: " << std::max(rec.gps_count, rec.gps.size()) << "\n  rate: " << num(g.rate_hz)
+      << "\n  horizontal_noise: " << num(g.horizontal_noise_m)
+      << "  # m, white, east and north\n  vertical_noise: " << num(g.vertical_noise_m)
+      << "\n  outages: [";
+  for (std::size_t i = 0; i < g.outages.size(); ++i) {
+    out << (i ? ", " : "") << "[" << num(g.outages[i].first) << ", " << num(g.outages[i].second)
+        << "]";
+  }
+  out << "]  # s after the start, no fixes inside\n  outage_rate: " << num(g.outage_rate_per_s)
+      << "\n  outage_duration: " << num(g.outage_duration_s)
+      << "\n  origin: {latitude: " << num(g.origin_latitude_deg)
+      << ", longitude: " << num(g.origin_longitude_deg)
+      << ", altitude: " << num(g.origin_altitude_m) << "}  # WGS84 of the world origin\n"
+      << "  yaw_enu_world: " << num(g.yaw_enu_world_rad)
+      << "  # rad: p_enu = Rz(yaw_enu_world) p_world\n"
+      << "  lever_arm: " << vec(g.lever_arm_imu) << "  # antenna in the IMU frame, m\n";
+}
+
 }  // namespace
 
 GroundTruthTumWriter::GroundTruthTumWriter(const std::string& path) : out_(openFile(path)) {}
@@ -123,6 +148,7 @@ void writeMetaYaml(const std::string& path, const Recording& rec, const BagDescr
       << "}\n"
       << "generation_time: {simulate_s: " << num(rec.generation_time_s)
       << ", write_bag_s: " << num(bag.write_time_s) << "}\n";
+  writeGpsMeta(out, rec);
 }
 
 void writeOdometryYaml(const std::string& path, const Recording& rec, const BagDescription& bag) {
@@ -148,6 +174,9 @@ void writeOdometryYaml(const std::string& path, const Recording& rec, const BagD
       << "\ncloud:\n  scan_period: " << num(rec.scan_period_s);
   if (bag.time_field == "none") {
     out << "\n  time_field: none\n  lidar_kind: spinning";
+  }
+  if (c.gps.enable) {  // the back-end's GPS factor needs the antenna position
+    out << "\nbackend:\n  gps:\n    lever_arm: " << vec(c.gps.lever_arm_imu);
   }
   out << "\n";
 }

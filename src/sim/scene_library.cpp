@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "pointwise_lio/sim/scene.hpp"
+#include "sim_internal.hpp"
 
 namespace pointwise_lio::sim {
 namespace {
@@ -147,14 +148,15 @@ Eigen::Vector2d trackPoint(const TrackRegion& track, double theta, double scale)
   return track.center + scale * track.half_extent.cwiseProduct(u);
 }
 
-std::vector<std::string> sceneNames() { return {"campus", "warehouse", "corridor"}; }
+std::vector<std::string> sceneNames() { return {"campus", "warehouse", "corridor", "park"}; }
 
 Scene makeScene(const std::string& name) {
   if (name == "campus") return makeCampus();
   if (name == "warehouse") return makeWarehouse();
   if (name == "corridor") return makeCorridor();
+  if (name == "park") return detail::makePark();
   throw std::invalid_argument("scene: unknown name '" + name +
-                              "' (campus, warehouse, corridor)");
+                              "' (campus, warehouse, corridor, park)");
 }
 
 }  // namespace pointwise_lio::sim

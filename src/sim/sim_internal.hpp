@@ -8,10 +8,14 @@
 
 #include <functional>
 #include <limits>
+#include <memory>
 
 #include "pointwise_lio/sim/random.hpp"
 
 namespace pointwise_lio::sim::detail {
+
+/// The large sparse "park" loop (scene_park.cpp).
+Scene makePark();
 
 /// The ground truth and the IMU samples one at a time, in time order: noise, bias walk,
 /// clipping, units, jitter and dropouts, with the same draws whether stored or streamed.
@@ -40,6 +44,35 @@ class ImuGenerator {
   Eigen::Vector3d b_gyro_ = Eigen::Vector3d::Zero(), b_accel_ = Eigen::Vector3d::Zero();
   double last_stamp_ = -1e300;
 };
+
+/// GPS fixes one at a time, in time order (none unless config.gps.enable); outages skipped.
+class GpsGenerator {
+ public:
+  GpsGenerator(const SimConfig& config, const Trajectory& trajectory);
+  ~GpsGenerator();
+  /// Absolute time (IMU clock) of the next epoch; +inf after the last.
+  double nextTime() const {
+    return k_ < count_ ? config_.start_time_s + k_ * dt_
+                       : std::numeric_limits<double>::infinity();
+  }
+  /// The next epoch's fix; false after the last. `kept` false: inside an outage (no fix).
+  bool next(GpsSample& fix, bool& kept);
+
+ private:
+  struct Geodetic;
+  bool inOutage(double t);
+  const SimConfig& config_;
+  const Trajectory& trajectory_;
+  Random rng_;
+  double dt_;
+  std::int64_t count_;
+  std::int64_t k_ = 0;
+  double random_outage_end_ = -1.0;
+  std::unique_ptr<Geodetic> geodetic_;
+};
+
+/// All GPS fixes into `out` (config.gps.enable).
+void simulateGps(const SimConfig& config, const Trajectory& trajectory, Recording& out);
 
 /// All IMU samples and the ground truth into `out`.
 void simulateImu(const SimConfig& config, const Trajectory& trajectory, Recording& out);

@@ -18,6 +18,28 @@ void require(bool ok, const std::string& field, const std::string& rule, double 
   }
 }
 
+void validateGps(const GpsSimConfig& g) {
+  require(g.rate_hz >= 0.1 && g.rate_hz <= 50.0, "gps_rate", "must be in [0.1, 50] Hz", g.rate_hz);
+  require(std::isfinite(g.horizontal_noise_m) && g.horizontal_noise_m >= 0.0, "gps_noise",
+          "horizontal std must be >= 0 m", g.horizontal_noise_m);
+  require(std::isfinite(g.vertical_noise_m) && g.vertical_noise_m >= 0.0, "gps_noise",
+          "vertical std must be >= 0 m", g.vertical_noise_m);
+  for (const auto& [start, end] : g.outages) {
+    require(std::isfinite(start) && std::isfinite(end) && end >= start, "gps_outage",
+            "each outage needs start <= end (s)", end - start);
+  }
+  require(g.outage_rate_per_s >= 0.0 && g.outage_rate_per_s <= 1.0, "gps_outage_rate",
+          "must be in [0, 1] per s", g.outage_rate_per_s);
+  require(g.outage_duration_s > 0.0, "gps_outage_duration", "must be > 0 s",
+          g.outage_duration_s);
+  require(std::abs(g.origin_latitude_deg) <= 89.0, "gps_origin", "latitude must be in [-89, 89]",
+          g.origin_latitude_deg);
+  require(std::abs(g.origin_longitude_deg) <= 180.0, "gps_origin",
+          "longitude must be in [-180, 180]", g.origin_longitude_deg);
+  require(std::isfinite(g.yaw_enu_world_rad), "gps_yaw", "must be finite", g.yaw_enu_world_rad);
+  require(g.lever_arm_imu.allFinite(), "gps_lever_arm", "must be finite", 0.0);
+}
+
 }  // namespace
 
 void validate(const SimConfig& c) {
@@ -50,6 +72,7 @@ void validate(const SimConfig& c) {
           c.q_imu_lidar.norm());
   require(c.start_time_s >= 1.0, "start_time", "must be >= 1 s (ROS time 0 means unset)",
           c.start_time_s);
+  if (c.gps.enable) validateGps(c.gps);
 }
 
 Recording simulate(const SimConfig& config) { return simulate(config, ScanSink()); }
@@ -94,6 +117,7 @@ Recording simulate(const SimConfig& config, const ScanSink& on_scan) {
   const Trajectory trajectory = trajectoryFor(config, scene);
   Recording out = header(config, lidar);
   detail::simulateImu(config, trajectory, out);
+  detail::simulateGps(config, trajectory, out);
   if (config.lidar_enabled) detail::simulateLidar(config, trajectory, scene, lidar, out, on_scan);
   out.generation_time_s = secondsSince(wall_start);
   return out;
@@ -107,16 +131,28 @@ Recording simulateStream(const SimConfig& config, const RecordingStream& stream)
   const Trajectory trajectory = trajectoryFor(config, scene);
   Recording out = header(config, lidar);
   detail::ImuGenerator imu(config, trajectory);
+  detail::GpsGenerator gps(config, trajectory);
   out.gyro_bias_initial = imu.gyroBiasInitial();
   out.accel_bias_initial = imu.accelBiasInitial();
   if (stream.on_start) stream.on_start(out);
   // Poses up to `t` (trajectory time): one IMU period past a sweep end covers every sample
   // stamped before it, also with time jitter (at most 0.4 periods).
+  // GPS fixes go before the first pose after them.
+  auto emitGpsUntil = [&](double t_absolute) {
+    GpsSample fix;
+    bool kept = false;
+    while (gps.nextTime() <= t_absolute && gps.next(fix, kept)) {
+      out.gps_count += kept;
+      if (kept && stream.on_gps) stream.on_gps(fix);
+    }
+  };
   auto emitImuUntil = [&](double t) {
     GroundTruthPose pose;
     core::ImuSample sample;
     bool kept = false;
-    while (imu.nextTime() <= t && imu.next(pose, sample, kept)) {
+    while (imu.nextTime() <= t) {
+      emitGpsUntil(config.start_time_s + imu.nextTime());
+      if (!imu.next(pose, sample, kept)) break;
       out.imu_count += kept;
       if (stream.on_imu) stream.on_imu(pose, kept ? &sample : nullptr);
     }
@@ -130,6 +166,7 @@ Recording simulateStream(const SimConfig& config, const RecordingStream& stream)
                           [&](double sweep_end_s) { emitImuUntil(sweep_end_s + period); });
   }
   emitImuUntil(std::numeric_limits<double>::infinity());
+  emitGpsUntil(std::numeric_limits<double>::infinity());
   out.generation_time_s = secondsSince(wall_start);
   return out;
 }

@@ -95,10 +95,24 @@ void loop(TrajectoryShape& t, double s_end) {
   t.roll.sinusoid(0.03, periodic(0.4));
 }
 
+/// A car-roof sensor: 1.9 m high, suspension bounce and small pitch/roll, lane weaving.
+void vehicle(TrajectoryShape& t) {
+  t.z.constant(1.9).sinusoid(0.015, 1.3).sinusoid(0.005, 3.1, 0.7);
+  t.dy.sinusoid(0.3, 0.031, 0.4);
+  t.yaw.sinusoid(0.02, 0.13, 1.1);
+  t.pitch.sinusoid(0.012, 0.7, 0.2).sinusoid(0.004, 2.3);
+  t.roll.sinusoid(0.015, 0.45, 1.4).sinusoid(0.004, 2.9);
+}
+
+/// Laps of the track driven by long_loop (one lap, then the first part again) and long_open
+/// (never back where it was).
+constexpr double kLongLoopLaps = 1.2;
+constexpr double kLongOpenLaps = 0.7;
+
 }  // namespace
 
 std::vector<std::string> trajectoryNames() {
-  return {"handheld", "legged", "drone", "aggressive", "loop"};
+  return {"handheld", "legged", "drone", "aggressive", "loop", "long_loop", "long_open"};
 }
 
 Trajectory makeTrajectory(const std::string& name, const TrackRegion& track,
@@ -129,9 +143,13 @@ Trajectory makeTrajectory(const std::string& name, const TrackRegion& track,
   } else if (name == "loop") {
     loop(shape, s_end);
     speed = length / s_end;  // exactly one lap over the recording
+  } else if (name == "long_loop" || name == "long_open") {
+    vehicle(shape);
+    speed = (name == "long_loop" ? kLongLoopLaps : kLongOpenLaps) * length / s_end;
   } else {
     throw std::invalid_argument("trajectory: unknown name '" + name +
-                                "' (handheld, legged, drone, aggressive, loop)");
+                                "' (handheld, legged, drone, aggressive, loop, long_loop, "
+                                "long_open)");
   }
   setTrack(shape, track, speed / length);
   return Trajectory(std::move(shape), warp);

@@ -72,6 +72,38 @@ inline double alignedRms(const std::vector<Eigen::Vector3d>& est,
   return std::sqrt(sum / std::max<std::size_t>(1, n));
 }
 
+/// Fills the accuracy figures of `score` (odometry count, ATE, max, final error, NEES) from a
+/// trajectory against the ground truth. `errors_out` (optional): (t, unaligned error).
+inline void scoreTrajectory(const std::vector<sim::GroundTruthPose>& ground_truth,
+                            const std::vector<core::Odometry>& odometry, RunScore& score,
+                            std::vector<std::pair<double, double>>* errors_out = nullptr) {
+  score.odometry = odometry.size();
+  if (odometry.empty()) return;
+  // The estimator's world is gravity-aligned at the first pose with zero yaw; express the
+  // ground truth in that frame via the first odometry instant for the unaligned figures.
+  const sim::GroundTruthPose g0 = groundTruthAt(ground_truth, odometry.front().t);
+  const Eigen::Matrix3d R0 = g0.q_world_imu.toRotationMatrix();
+  const double yaw0 = std::atan2(R0(1, 0), R0(0, 0));
+  const Eigen::Matrix3d Ryaw = Eigen::AngleAxisd(-yaw0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  std::vector<Eigen::Vector3d> est, truth;
+  double nees_sum = 0.0;
+  for (const core::Odometry& o : odometry) {
+    const sim::GroundTruthPose g = groundTruthAt(ground_truth, o.t);
+    const Eigen::Vector3d p_gt = Ryaw * (g.p_world_imu - g0.p_world_imu);
+    const Eigen::Matrix3d R_gt = Ryaw * g.q_world_imu.toRotationMatrix();
+    est.push_back(o.p_world_imu);
+    truth.push_back(p_gt);
+    if (errors_out) errors_out->emplace_back(o.t, (p_gt - o.p_world_imu).norm());
+    Eigen::Matrix<double, 6, 1> e;
+    e.head<3>() = core::so3::Log(R_gt * o.q_world_imu.toRotationMatrix().transpose());
+    e.tail<3>() = p_gt - o.p_world_imu;
+    nees_sum += e.dot(o.pose_covariance.ldlt().solve(e));
+  }
+  score.mean_pose_nees = nees_sum / odometry.size();
+  score.final_error_m = (est.back() - truth.back()).norm();
+  score.ate_m = alignedRms(est, truth, &score.max_error_m);
+}
+
 /// `errors_out` (optional) receives (t, unaligned position error) per odometry.
 /// `scan_cpu_ms_out` (optional) receives each scan's cpu_ms.
 inline RunScore runPipeline(const sim::Recording& rec, const core::PipelineConfig& config,
@@ -103,31 +135,7 @@ inline RunScore runPipeline(const sim::Recording& rec, const core::PipelineConfi
   collect(pipeline.flush());
   score.cpu_s_total = score.cpu_ms_per_scan * 1e-3;
   score.cpu_ms_per_scan /= std::max<std::size_t>(1, score.scans);
-  score.odometry = odometry.size();
-  if (odometry.empty()) return score;
-  // The estimator's world is gravity-aligned at the first pose with zero yaw; express the
-  // ground truth in that frame via the first odometry instant for the unaligned figures.
-  const sim::GroundTruthPose g0 = groundTruthAt(rec.ground_truth, odometry.front().t);
-  const Eigen::Matrix3d R0 = g0.q_world_imu.toRotationMatrix();
-  const double yaw0 = std::atan2(R0(1, 0), R0(0, 0));
-  const Eigen::Matrix3d Ryaw = Eigen::AngleAxisd(-yaw0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  std::vector<Eigen::Vector3d> est, truth;
-  double nees_sum = 0.0;
-  for (const core::Odometry& o : odometry) {
-    const sim::GroundTruthPose g = groundTruthAt(rec.ground_truth, o.t);
-    const Eigen::Vector3d p_gt = Ryaw * (g.p_world_imu - g0.p_world_imu);
-    const Eigen::Matrix3d R_gt = Ryaw * g.q_world_imu.toRotationMatrix();
-    est.push_back(o.p_world_imu);
-    truth.push_back(p_gt);
-    if (errors_out) errors_out->emplace_back(o.t, (p_gt - o.p_world_imu).norm());
-    Eigen::Matrix<double, 6, 1> e;
-    e.head<3>() = core::so3::Log(R_gt * o.q_world_imu.toRotationMatrix().transpose());
-    e.tail<3>() = p_gt - o.p_world_imu;
-    nees_sum += e.dot(o.pose_covariance.ldlt().solve(e));
-  }
-  score.mean_pose_nees = nees_sum / odometry.size();
-  score.final_error_m = (est.back() - truth.back()).norm();
-  score.ate_m = alignedRms(est, truth, &score.max_error_m);
+  scoreTrajectory(rec.ground_truth, odometry, score, errors_out);
   return score;
 }
 
@@ -152,6 +160,42 @@ inline core::PipelineConfig configFor(const sim::Recording& rec) {
 inline std::uint64_t regressionSeed() {
   const char* text = std::getenv("PWLIO_REGRESSION_SEED");
   return text && *text ? std::strtoull(text, nullptr, 10) : 1u;
+}
+
+/// Drift figures of a run along a loop (from runPipeline's per-odometry unaligned errors).
+struct LoopFigures {
+  double path_length_m = 0.0;   ///< ground-truth path length
+  double return_time_s = 0.0;   ///< s after the first pose when the path is back at its start
+  double return_error_m = 0.0;  ///< unaligned error then (the end-point error if it never is)
+  double worst_error_m = 0.0;   ///< largest unaligned error
+};
+
+/// The return to the start: the first pose within `radius_m` of the first pose after the
+/// path has been more than `away_m` from it.
+inline LoopFigures loopFigures(const sim::Recording& rec,
+                               const std::vector<std::pair<double, double>>& errors,
+                               double radius_m = 1.0, double away_m = 50.0) {
+  LoopFigures out;
+  const auto& gt = rec.ground_truth;
+  if (gt.empty() || errors.empty()) return out;
+  double t_return = gt.back().t;
+  bool away = false, returned = false;
+  for (std::size_t i = 1; i < gt.size(); ++i) {
+    out.path_length_m += (gt[i].p_world_imu - gt[i - 1].p_world_imu).norm();
+    const double d = (gt[i].p_world_imu - gt.front().p_world_imu).norm();
+    away = away || d > away_m;
+    if (away && !returned && d < radius_m) {
+      t_return = gt[i].t;
+      returned = true;
+    }
+  }
+  out.return_time_s = t_return - gt.front().t;
+  out.return_error_m = errors.back().second;
+  for (const auto& [t, e] : errors) {
+    out.worst_error_m = std::max(out.worst_error_m, e);
+    if (t <= t_return) out.return_error_m = e;
+  }
+  return out;
 }
 
 /// One line of measured figures (in the test log, to re-measure the thresholds).

@@ -97,7 +97,7 @@ class Scene {
   std::vector<Node> nodes_;
 };
 
-/// campus | warehouse | corridor. Throws std::invalid_argument for other names.
+/// campus | warehouse | corridor | park. Throws std::invalid_argument for other names.
 Scene makeScene(const std::string& name);
 std::vector<std::string> sceneNames();
 

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pointwise_lio/core/types.hpp"
@@ -16,9 +17,40 @@
 
 namespace pointwise_lio::sim {
 
+/// Optional GPS receiver: fixes of the antenna in WGS84, with white noise and outages.
+/// Frames: p_enu = Rz(yaw_enu_world) p_world; the world origin is at the geodetic origin.
+struct GpsSimConfig {
+  bool enable = false;
+  double rate_hz = 5.0;                  ///< fixes per second (0.1..50)
+  double horizontal_noise_m = 0.5;       ///< white noise std of east and north, m
+  double vertical_noise_m = 1.0;         ///< white noise std of up, m
+  /// [start, end] in s after the recording start: no fixes inside.
+  std::vector<std::pair<double, double>> outages;
+  double outage_rate_per_s = 0.0;        ///< random outages start with this rate (1/s)
+  double outage_duration_s = 10.0;       ///< length of each random outage, s
+  double origin_latitude_deg = 47.3977;  ///< geodetic position of the world origin
+  double origin_longitude_deg = 8.5456;
+  double origin_altitude_m = 488.0;      ///< ellipsoidal height, m
+  /// Heading of the world frame in ENU (rad, about up): the back-end must estimate it.
+  double yaw_enu_world_rad = 0.6;
+  /// Antenna position in the IMU frame, m.
+  Eigen::Vector3d lever_arm_imu = Eigen::Vector3d(0.0, 0.0, 0.4);
+};
+
+/// One GPS fix (NavSatFix-like): time on the IMU clock, WGS84 position, ENU covariance.
+struct GpsSample {
+  double t = 0.0;                        ///< s, absolute (IMU clock)
+  double latitude_deg = 0.0;
+  double longitude_deg = 0.0;
+  double altitude_m = 0.0;               ///< ellipsoidal height
+  Eigen::Matrix3d covariance_enu = Eigen::Matrix3d::Identity();  ///< m^2, diagonal
+  Eigen::Vector3d p_enu_true = Eigen::Vector3d::Zero();  ///< antenna without noise (for tests)
+};
+
 struct SimConfig {
-  std::string scene = "campus";          ///< campus | warehouse | corridor
-  std::string trajectory = "handheld";   ///< handheld | legged | drone | aggressive | loop
+  std::string scene = "campus";          ///< campus | warehouse | corridor | park
+  std::string trajectory = "handheld";   ///< handheld | legged | drone | aggressive | loop |
+                                         ///< long_loop | long_open
   std::string lidar = "ouster_os1_64";   ///< ouster_os1_64 | ouster_os1_128 | velodyne_vlp16 |
                                          ///< livox_avia | livox_mid360 | hesai_xt32
   double duration_s = 20.0;
@@ -52,6 +84,7 @@ struct SimConfig {
   Eigen::Quaterniond q_imu_lidar = Eigen::Quaterniond::Identity();
   double lidar_time_offset_s = 0.0;      ///< LiDAR clock minus IMU clock
   double start_time_s = 1000.0;          ///< absolute time of the first sample
+  GpsSimConfig gps;                      ///< optional GPS fixes
 };
 
 struct GroundTruthPose {
@@ -75,6 +108,7 @@ struct Recording {
   std::vector<GroundTruthPose> ground_truth;  ///< IMU frame in the world frame, IMU rate
   double scan_period_s = 0.1;
   std::vector<ScanChannels> channels;    ///< parallel to scans
+  std::vector<GpsSample> gps;            ///< fixes in time order (config.gps.enable)
   LidarSpec lidar;                       ///< model, topics, frames, ranges
   Eigen::Vector3d p_imu_lidar = Eigen::Vector3d::Zero();  ///< T_imu_lidar actually used
   Eigen::Quaterniond q_imu_lidar = Eigen::Quaterniond::Identity();
@@ -84,6 +118,7 @@ struct Recording {
   std::size_t imu_count = 0;             ///< IMU samples made (also when streamed)
   std::size_t scan_count = 0;            ///< scans made (also when streamed)
   std::size_t point_count = 0;           ///< points made (also when streamed)
+  std::size_t gps_count = 0;             ///< GPS fixes made (also when streamed)
 };
 
 /// Receives each scan as it is made, in time order. `so_far` is the recording without scans:
@@ -107,10 +142,12 @@ struct RecordingStream {
   std::function<void(const GroundTruthPose& truth, const core::ImuSample* sample)> on_imu;
   /// Every scan, after all poses up to one IMU period past its sweep end (IMU clock).
   std::function<void(const core::Scan& scan, const ScanChannels& channels)> on_scan;
+  /// Every GPS fix, before the first pose after it (config.gps.enable).
+  std::function<void(const GpsSample& fix)> on_gps;
 };
 
-/// Streams the whole recording; returns its header with imu_count, scan_count and
-/// point_count (empty imu, ground_truth, scans and channels).
+/// Streams the whole recording; returns its header with imu_count, scan_count, point_count
+/// and gps_count (empty imu, ground_truth, scans, channels and gps).
 Recording simulateStream(const SimConfig& config, const RecordingStream& stream);
 
 /// Throws std::invalid_argument naming the field (also called by simulate()).

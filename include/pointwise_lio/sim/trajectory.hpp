@@ -86,7 +86,8 @@ struct TrajectoryOptions {
   bool moving_start = false;
 };
 
-/// handheld | legged | drone | aggressive | loop, fitted to the scene's track.
+/// handheld | legged | drone | aggressive | loop | long_loop | long_open, fitted to the
+/// scene's track.
 /// Throws std::invalid_argument for other names.
 Trajectory makeTrajectory(const std::string& name, const TrackRegion& track,
                           const TrajectoryOptions& options);

@@ -18,13 +18,15 @@ Eigen::Vector3d randomDirection(Random& rng) {
   return d.normalized();
 }
 
-/// A random point of the scene's free space near its track.
+/// A random point of the scene's free space near its track, farther from every solid than the
+/// rays' minimum range (0.1 m): otherwise a ray can enter a solid before its minimum range and
+/// its first crossing after it is the exit (the park's thin wall lies inside this band).
 Eigen::Vector3d randomFreePoint(const Scene& scene, Random& rng) {
   for (;;) {
     const double theta = 2.0 * M_PI * rng.uniform();
     const Eigen::Vector2d xy = trackPoint(scene.track(), theta, 0.9 + 0.2 * rng.uniform());
     const Eigen::Vector3d p(xy.x(), xy.y(), 0.2 + 2.5 * rng.uniform());
-    if (scene.signedDistance(p) > 0.05) return p;
+    if (scene.signedDistance(p) > 0.1) return p;
   }
 }
 
@@ -55,7 +57,9 @@ TEST_P(EveryScene, HitsLieOnTheSurfaceAndMatchBruteForce) {
     // Just before the hit the ray is still in free space.
     EXPECT_GT(scene.signedDistance(origin + (hit->range - 1e-3) * dir), 0.0);
   }
-  EXPECT_GT(hits, 12000) << "most rays should hit something (campus: not the sky)";
+  // Most rays hit something (campus: not the sky); the sparse park is ground (half) and a few
+  // trees and buildings.
+  EXPECT_GT(hits, GetParam() == "park" ? 10500 : 12000);
 }
 
 TEST_P(EveryScene, HasStructureAndATrack) {
