@@ -13,7 +13,7 @@ namespace {
 
 using test::Poses;
 
-TEST(PoseGraphBench, TwoThousandNodesTwentyLoops) {
+void solveBig(int robust_stages) {
   // 20 laps of a 100-keyframe circle (radius 80 m, 5 m between keyframes); each lap ends with
   // a loop edge back to the first keyframe of the run.
   constexpr int kLap = 100;
@@ -27,7 +27,9 @@ TEST(PoseGraphBench, TwoThousandNodesTwentyLoops) {
                                      Eigen::Vector3d(0.0002, -0.0001, 0.001), 1.002));
   }
   const Poses dead_reckoning = test::chain(truth[0], odometry);
-  PoseGraph graph(PoseGraphConfig{});
+  PoseGraphConfig config;
+  config.loop_robust_stages = robust_stages;
+  PoseGraph graph(config);
   const int n = static_cast<int>(truth.size());
   for (int k = 0; k < n; ++k) {
     graph.addNode(k, dead_reckoning[k]);
@@ -47,10 +49,14 @@ TEST(PoseGraphBench, TwoThousandNodesTwentyLoops) {
   std::printf(
       "pose graph %d nodes, %d loops: %.1f ms (%d iterations over %d robust stages), "
       "rms error %.1f m -> %.2f m\n",
-      n, kLaps, summary.solve_ms, summary.iterations, PoseGraphConfig{}.loop_robust_stages + 1,
-      rms_before, rms_after);
+      n, kLaps, summary.solve_ms, summary.iterations, robust_stages + 1, rms_before, rms_after);
   EXPECT_TRUE(summary.usable);
   EXPECT_LT(rms_after, 0.05 * rms_before);
+}
+
+TEST(PoseGraphBench, TwoThousandNodesTwentyLoops) {
+  solveBig(PoseGraphConfig{}.loop_robust_stages);  // the default: graduated loss
+  solveBig(0);                                     // one solve
 }
 
 }  // namespace

@@ -113,7 +113,8 @@ struct GpsResult {
 /// 60 keyframes on a 377 m circle with odometry drifting in yaw and scale, a fix with 1 m noise
 /// per axis at each, in an ENU frame rotated by 37 deg and offset; T_map_enu initialised in
 /// closed form from the dead reckoning, then estimated with the graph.
-GpsResult solveGps(double yaw_drift, double sigma_rotation, unsigned seed) {
+GpsResult solveGps(double yaw_drift, double sigma_rotation, unsigned seed,
+                   const PoseGraphConfig& config = PoseGraphConfig{}, int outlier_every = 0) {
   const int n = 60;
   const Chain c = driftedCircle(n, 60.0, Eigen::Vector3d(0.0, 0.0, yaw_drift), 1.003);
   const Eigen::Isometry3d T_map_enu_true =
@@ -122,7 +123,7 @@ GpsResult solveGps(double yaw_drift, double sigma_rotation, unsigned seed) {
   const Eigen::Vector3d lever(0.2, 0.0, 0.5);
   std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, 1.0);
-  PoseGraph graph(PoseGraphConfig{});
+  PoseGraph graph(config);
   std::vector<Eigen::Vector3d> p_map_antenna, p_enu;
   for (int k = 0; k < n; ++k) {
     graph.addNode(k, c.dead_reckoning[k]);
@@ -130,6 +131,10 @@ GpsResult solveGps(double yaw_drift, double sigma_rotation, unsigned seed) {
     p_enu.push_back(T_enu_map_true * (c.truth[k] * lever) +
                     Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
     p_map_antenna.push_back(c.dead_reckoning[k] * lever);
+    // Multipath outliers: every outlier_every-th fix 20 m off (the fit below still uses them).
+    if (outlier_every > 0 && k % outlier_every == outlier_every / 2) {
+      p_enu.back() += Eigen::Vector3d(20.0, -10.0, 0.0);
+    }
     graph.addGps(k, lever, p_enu.back(), Eigen::Matrix3d::Identity());
   }
   for (int k = 0; k + 1 < n; ++k) {
@@ -184,6 +189,20 @@ TEST(PoseGraphPrior, GpsRemovesOdometryDrift) {
     EXPECT_LT(r.yaw_error_deg, 2.0);
     EXPECT_LT(r.origin_error_m, 1.0);
   }
+}
+
+TEST(PoseGraphPrior, HuberLossLimitsGpsOutliers) {
+  PoseGraphConfig quadratic;
+  quadratic.gps_robust_scale = 1e9;
+  const GpsResult clean = solveGps(0.002, 0.004, 11);
+  const GpsResult huber = solveGps(0.002, 0.004, 11, PoseGraphConfig{}, 10);  // 6 of 60 fixes
+  const GpsResult plain = solveGps(0.002, 0.004, 11, quadratic, 10);
+  std::printf(
+      "gps outliers (6 of 60 fixes 22 m off): ENU rms %.3f m (Huber) vs %.3f m "
+      "(quadratic), %.3f m without outliers\n",
+      huber.enu_rms_m, plain.enu_rms_m, clean.enu_rms_m);
+  EXPECT_LT(huber.enu_rms_m - clean.enu_rms_m, 0.3 * (plain.enu_rms_m - clean.enu_rms_m));
+  EXPECT_LT(huber.enu_rms_m, 2.0 * clean.enu_rms_m);
 }
 
 }  // namespace
