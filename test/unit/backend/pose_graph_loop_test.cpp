@@ -131,5 +131,31 @@ TEST(PoseGraphLoop, GraduatedLossClosesALoopThePlainCauchyLeavesOpen) {
   EXPECT_LT(end_graduated, 0.05 * end_before);
 }
 
+TEST(PoseGraphLoop, IncrementalOptimisationMatchesOneShot) {
+  // The Backend grows the graph and optimises again and again: the result must not depend on
+  // the history (later nodes start from the dead reckoning, earlier ones from the last solve).
+  const DriftedLoop loop(0.003);
+  const Result one_shot = solve(loop, PoseGraphConfig{});
+  PoseGraphConfig config;
+  config.gravity_prior_sigma_rad = -1.0;
+  config.max_iterations = 200;
+  PoseGraph graph(config);
+  for (int k = 0; k < kNodes; ++k) {
+    graph.addNode(k, k == 0 ? loop.dead_reckoning[0]
+                            : graph.pose(k - 1) * loop.odometry[k - 1]);  // from the last solve
+    if (k > 0) graph.addOdometryEdge(k - 1, k, loop.odometry[k - 1], kOdometryInformation);
+    if (k % 10 == 9) {
+      EXPECT_TRUE(graph.optimize().usable);
+    }
+  }
+  graph.addLoopEdge(0, kNodes - 1, test::relative(loop.truth[0], loop.truth[kNodes - 1]),
+                    kLoopInformation);
+  EXPECT_TRUE(graph.optimize().usable);
+  for (int k = 0; k < kNodes; ++k) {
+    EXPECT_LT(test::positionError(graph.pose(k), one_shot.poses[k]), 1e-4) << "node " << k;
+    EXPECT_LT(test::rotationError(graph.pose(k), one_shot.poses[k]), 1e-6) << "node " << k;
+  }
+}
+
 }  // namespace
 }  // namespace pointwise_lio::backend
