@@ -6,3 +6,6 @@ imu:
   accel_unit: auto
 node:
   map_publish_period: 1.0
+# Back-end (loop closure, pose graph; docs/BACKEND.md): off, pure odometry (backend:=true).
+backend:
+  enable: false

@@ -21,3 +21,12 @@ filter:
 cloud:
   lidar_kind: solid_state      # non-repetitive pattern; CustomMsg carries offset_time per point
   scan_period: 0.1
+
+# Back-end (docs/BACKEND.md): keyframes, loop closure, a pose graph and optionally GPS; it
+# publishes map -> odom, ~corrected_path and ~global_map. Off: pure odometry. Turn it on here,
+# with `roslaunch pointwise_lio SETUP.launch backend:=true` or `run_bag --set backend/enable=true`.
+backend:
+  enable: false
+  # keyframe: {distance: 1.0, rotation: 15.0}      # m, deg between keyframes
+  # loop: {search_radius: 10.0, min_time_gap: 30.0} # m, s
+  # gps: {enable: true, lever_arm: [0.0, 0.0, 0.0]} # NavSatFix on node/gps_topic (/gps/fix)

@@ -41,3 +41,12 @@ init:
   # letting the map correct gravity by about the bias prior halves the legged ATE
   # (test_regression_legged_test, 30 s, seeds 1/2/3: 2.6/4.7/3.4 mm -> 2.0/1.8/2.3 mm).
   static_gravity_std: 0.05
+
+# Back-end (docs/BACKEND.md): keyframes, loop closure, a pose graph and optionally GPS; it
+# publishes map -> odom, ~corrected_path and ~global_map. Off: pure odometry. Turn it on here,
+# with `roslaunch pointwise_lio SETUP.launch backend:=true` or `run_bag --set backend/enable=true`.
+backend:
+  enable: false
+  # keyframe: {distance: 1.0, rotation: 15.0}      # m, deg between keyframes
+  # loop: {search_radius: 10.0, min_time_gap: 30.0} # m, s
+  # gps: {enable: true, lever_arm: [0.0, 0.0, 0.0]} # NavSatFix on node/gps_topic (/gps/fix)

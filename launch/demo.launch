@@ -3,7 +3,7 @@
        extra_params:=REC/pointwise_lio.yaml (the recording's topics, extrinsic and IMU settings),
      then play REC's bag with its clock (rosbag play, clock option). Add rviz:=true for the view.
      roslaunch pointwise_lio demo.launch [mode:=nodelet] [imu_topic:=...] [lidar_topic:=...]
-       [output_dir:=DIR] [use_sim_time:=true] [rviz:=true]
+       [output_dir:=DIR] [backend:=true] [use_sim_time:=true] [rviz:=true]
      Parameters: config/demo.yaml (docs/sensors/demo.md). -->
 <launch>
   <arg name="imu_topic" default="" doc="empty: /imu from config/demo.yaml or extra_params"/>
@@ -13,6 +13,8 @@
   <arg name="start_manager" default="true"/>
   <arg name="extra_params" default="" doc="parameter file loaded after the setup config"/>
   <arg name="output_dir" default="" doc="save map.pcd and trajectory.tum here on shutdown"/>
+  <arg name="backend" default="" doc="true: loop closure + pose graph (empty: from the config)"/>
+  <arg name="gps_topic" default="" doc="NavSatFix topic of the back-end (empty: config)"/>
   <arg name="use_sim_time" default="true"/>
   <arg name="rviz" default="false"/>
 
@@ -25,6 +27,8 @@
     <arg name="manager" value="$(arg manager)"/>
     <arg name="start_manager" value="$(arg start_manager)"/>
     <arg name="output_dir" value="$(arg output_dir)"/>
+    <arg name="backend" value="$(arg backend)"/>
+    <arg name="gps_topic" value="$(arg gps_topic)"/>
     <arg name="use_sim_time" value="$(arg use_sim_time)"/>
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="rviz_config" value="$(find pointwise_lio)/rviz/odometry.rviz"/>

@@ -3,7 +3,7 @@
      mode: "node" (standalone process) or "nodelet" (loaded into a nodelet manager, started here
      unless start_manager is false). Parameters: the setup's config file, then extra_params
      (e.g. the pointwise_lio.yaml a simulated recording ships), then the topic and output
-     arguments below (empty = keep the files' values). -->
+     arguments below (empty = keep the files' values); backend:=true turns the back-end on. -->
 <launch>
   <arg name="config" default="$(find pointwise_lio)/config/demo.yaml"
        doc="setup parameter file (nested YAML)"/>
@@ -11,6 +11,8 @@
   <arg name="imu_topic" default="" doc="sensor_msgs/Imu topic (empty: from the config)"/>
   <arg name="lidar_topic" default="" doc="PointCloud2 / Livox CustomMsg topic (empty: config)"/>
   <arg name="output_dir" default="" doc="save map.pcd and trajectory.tum here on shutdown"/>
+  <arg name="backend" default="" doc="true: loop closure + pose graph (empty: from the config)"/>
+  <arg name="gps_topic" default="" doc="NavSatFix topic of the back-end (empty: config)"/>
   <arg name="mode" default="node" doc="node | nodelet"/>
   <arg name="manager" default="pointwise_lio_manager" doc="nodelet manager name (mode nodelet)"/>
   <arg name="start_manager" default="true" doc="start the nodelet manager here (mode nodelet)"/>
@@ -32,6 +34,10 @@
          if="$(eval lidar_topic != '')"/>
   <param name="$(arg node_name)/node/output_dir" value="$(arg output_dir)"
          if="$(eval output_dir != '')"/>
+  <param name="$(arg node_name)/backend/enable" value="$(arg backend)"
+         if="$(eval backend != '')"/>
+  <param name="$(arg node_name)/node/gps_topic" value="$(arg gps_topic)"
+         if="$(eval gps_topic != '')"/>
 
   <node if="$(eval mode == 'node')" pkg="pointwise_lio" type="lio_node" name="$(arg node_name)"
         output="$(arg output)" required="false"/>

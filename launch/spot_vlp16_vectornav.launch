@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!-- Spot with a Velodyne VLP-16 (no per-point time) and a VectorNav VN-100.
      roslaunch pointwise_lio spot_vlp16_vectornav.launch [mode:=nodelet] [imu_topic:=...] [lidar_topic:=...]
-       [output_dir:=DIR] [use_sim_time:=true] [rviz:=true]
+       [output_dir:=DIR] [backend:=true] [use_sim_time:=true] [rviz:=true]
      Parameters: config/spot_vlp16_vectornav.yaml (docs/sensors/spot_vlp16_vectornav.md). -->
 <launch>
   <arg name="imu_topic" default="" doc="empty: /vectornav/IMU from config/spot_vlp16_vectornav.yaml or extra_params"/>
@@ -11,6 +11,8 @@
   <arg name="start_manager" default="true"/>
   <arg name="extra_params" default="" doc="parameter file loaded after the setup config"/>
   <arg name="output_dir" default="" doc="save map.pcd and trajectory.tum here on shutdown"/>
+  <arg name="backend" default="" doc="true: loop closure + pose graph (empty: from the config)"/>
+  <arg name="gps_topic" default="" doc="NavSatFix topic of the back-end (empty: config)"/>
   <arg name="use_sim_time" default="false"/>
   <arg name="rviz" default="false"/>
 
@@ -23,6 +25,8 @@
     <arg name="manager" value="$(arg manager)"/>
     <arg name="start_manager" value="$(arg start_manager)"/>
     <arg name="output_dir" value="$(arg output_dir)"/>
+    <arg name="backend" value="$(arg backend)"/>
+    <arg name="gps_topic" value="$(arg gps_topic)"/>
     <arg name="use_sim_time" value="$(arg use_sim_time)"/>
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="rviz_config" value="$(find pointwise_lio)/rviz/spot.rviz"/>

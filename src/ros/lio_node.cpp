@@ -5,6 +5,7 @@
 
 #include <sstream>
 
+#include "pointwise_lio/ros/backend_bridge.hpp"
 #include "pointwise_lio/ros/cloud_adapter.hpp"
 #include "pointwise_lio/ros/imu_adapter.hpp"
 #include "pointwise_lio/ros/params.hpp"
@@ -38,6 +39,13 @@ LioNode::LioNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : nh_(std::move(nh)), pnh_(std::move(pnh)) {
   if (!loadConfig()) return;
   T_base_imu_ = config_.T_base_imu();
+  try {
+    backend_ = makeNodeBackend(nh_, pnh_, backend_config_, config_, input_config_);
+  } catch (const std::exception& error) {
+    ROS_FATAL_STREAM("pointwise_lio: cannot start the back-end: " << error.what());
+    return;
+  }
+  if (backend_) backend_->setBaseImu(T_base_imu_);
   if (input_config_.extrinsic.from_tf) {
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh_);
@@ -68,11 +76,13 @@ bool LioNode::loadConfig() {
     loadConfigs(tree, pipeline_config_, input_config_);
     loadParams(tree, config_, "node/");
     config_.validate();
+    loadBackendConfig(tree, backend_config_);
     tree.requireNoUnknownKeys();
     std::vector<ParamEntry> entries = listParams(input_config_);
     for (auto& entry : listParams(pipeline_config_)) entries.push_back(entry);
     for (auto& entry : listParams(config_, "node/")) entries.push_back(entry);
     for (auto& entry : listParams(input_config_.extrinsic, "lidar/")) entries.push_back(entry);
+    for (auto& entry : listParams(backend_config_, "backend/")) entries.push_back(entry);
     ROS_INFO_STREAM("pointwise_lio: parameters of " << pnh_.getNamespace() << ":\n"
                                                     << formatParams(entries, &tree));
     return true;
@@ -105,6 +115,11 @@ void LioNode::setUpRos() {
   diagnostics_->setHardwareID("pointwise_lio");
   diagnostics_->add("inputs", this, &LioNode::diagnoseInputs);
   diagnostics_->add("estimator", this, &LioNode::diagnoseEstimator);
+  if (backend_) {
+    diagnostics_->add("backend", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
+      backend_->diagnose(status);
+    });
+  }
   watchdog_timer_ = nh_.createSteadyTimer(ros::WallDuration(0.5), &LioNode::watchdog, this);
 
   ros::TransportHints hints = ros::TransportHints().tcpNoDelay();
@@ -132,6 +147,7 @@ void LioNode::shutDown() {
     worker_.join();
   }
   if (ok_) saveOnShutdown();
+  if (backend_) backend_->shutdown();
   save_map_srv_.shutdown();
   save_trajectory_srv_.shutdown();
   reset_srv_.shutdown();
@@ -145,6 +161,7 @@ void LioNode::shutDown() {
   static_tf_broadcaster_.reset();
   tf_listener_.reset();
   tf_buffer_.reset();
+  backend_.reset();  // joins the back-end's thread
 }
 
 // ---- Input callbacks: queue only ----
@@ -231,6 +248,9 @@ void LioNode::processBatch(InputBatch& batch, bool final_flush) {
 }
 
 void LioNode::handleOutput(const core::ProcessOutput& output, bool final_flush) {
+  // Before the health events: a reset among them starts a new odom frame, and clearState()
+  // resets the back-end after it has seen the poses of the old one.
+  if (backend_) backend_->add(output);
   if (!final_flush) {
     publishOdometry(output.odometry);
   } else {

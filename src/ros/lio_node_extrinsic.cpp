@@ -47,6 +47,7 @@ void LioNode::adoptTfTree() {
         lookupExtrinsic(*tf_buffer_, config_.base_frame, config_.imu_frame);
     if (base.ok) {
       T_base_imu_ = base.T_imu_lidar;  // here: base_frame <- imu_frame
+      if (backend_) backend_->setBaseImu(T_base_imu_);
       ROS_INFO_STREAM("pointwise_lio: T_base_imu from TF "
                       << config_.base_frame << " <- " << config_.imu_frame << ": "
                       << describeTransform(T_base_imu_) << " (node/base_imu_* not used)");

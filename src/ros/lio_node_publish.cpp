@@ -18,7 +18,9 @@ void LioNode::publishOdometry(const std::vector<core::Odometry>& odometry) {
   const double min_period_s =
       config_.odometry_max_rate_hz > 0.0 ? 1.0 / config_.odometry_max_rate_hz : 0.0;
   const Eigen::Isometry3d& T_base_imu = T_base_imu_;
-  const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
+  // map <- odom: the back-end's correction (identity without it), one value per batch.
+  const Eigen::Isometry3d T_map_odom =
+      backend_ ? backend_->T_map_odom() : Eigen::Isometry3d::Identity();
   for (const core::Odometry& estimate : odometry) {
     // The cap keeps every estimate at most min_period_s apart (a small tolerance lets a jittery
     // IMU at exactly the cap rate through).
@@ -41,7 +43,7 @@ void LioNode::publishOdometry(const std::vector<core::Odometry>& odometry) {
       const ros::Time stamp = msg.header.stamp;
       std::vector<geometry_msgs::TransformStamped> transforms;
       transforms.push_back(
-          toTransformMsg(identity, config_.map_frame, config_.odom_frame, stamp));
+          toTransformMsg(T_map_odom, config_.map_frame, config_.odom_frame, stamp));
       transforms.push_back(toTransformMsg(poseOdomBase(estimate, T_base_imu), config_.odom_frame,
                                           config_.base_frame, stamp));
       tf_broadcaster_->sendTransform(transforms);

@@ -36,9 +36,14 @@ SaveResult writeFile(const std::string& path, const char* what, std::size_t coun
 
 }  // namespace
 
-SaveResult LioNode::saveMap(const std::string& requested_path) {
+SaveResult LioNode::saveMap(const std::string& requested_path, bool wait_for_backend) {
   const std::string path = resolveOutputPath(requested_path, config_.output_dir, "map.pcd");
   std::vector<Eigen::Vector3f> points;
+  if (backend_) {  // the corrected global map, map frame
+    if (!path.empty()) points = backend_->globalMap(wait_for_backend);
+    return writeFile(path, "global map points (map frame)", points.size(),
+                     [&] { writePcd(path, points); });
+  }
   {
     std::lock_guard<std::mutex> lock(pipeline_mutex_);
     if (!path.empty() && pipeline_) points = pipeline_->mapPoints();
@@ -103,6 +108,7 @@ bool LioNode::resetService(std_srvs::Trigger::Request& /*req*/, std_srvs::Trigge
 
 void LioNode::clearState(bool reset_core) {
   if (pipeline_ && reset_core) pipeline_->reset();
+  if (backend_) backend_->reset();  // a new odom frame
   trajectory_ = newTrajectorySpool();
   path_.clear();
   last_odometry_published_t_ = -1.0;
@@ -131,7 +137,7 @@ void LioNode::resetPipeline(const std::string& reason, bool reset_core) {
     try {
       trajectory_->flush();
       trajectory_->copyTo(stem + "_trajectory.tum", trajectory_->bytes());
-      writePcd(stem + "_map.pcd", pipeline_->mapPoints());
+      writePcd(stem + "_map.pcd", backend_ ? backend_->globalMap(true) : pipeline_->mapPoints());
       saved = "; map and trajectory so far saved as " + stem + "_{map.pcd,trajectory.tum}";
     } catch (const std::exception& error) {
       saved = std::string("; could not save the segment before the reset: ") + error.what();
@@ -162,7 +168,7 @@ std::shared_ptr<TrajectorySpool> LioNode::newTrajectorySpool() const {
 void LioNode::saveOnShutdown() {
   if (saved_on_shutdown_ || config_.output_dir.empty()) return;
   saved_on_shutdown_ = true;
-  for (const SaveResult& result : {saveMap(""), saveTrajectory("")}) {
+  for (const SaveResult& result : {saveMap("", true), saveTrajectory("")}) {
     // rosconsole may already be shut down here; stderr always works.
     std::fprintf(stderr, "[pointwise_lio] on shutdown: %s\n", result.message.c_str());
   }

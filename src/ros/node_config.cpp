@@ -65,6 +65,11 @@ void NodeConfig::validate() const {
           "a finite value > 0 s");
   require(std::isfinite(imu_rate_drop) && imu_rate_drop > 0.0 && imu_rate_drop < 1.0,
           "imu_rate_drop", imu_rate_drop, "a fraction in (0, 1)");
+  require(std::isfinite(corrected_path_period_s) && corrected_path_period_s > 0.0,
+          "corrected_path_period", corrected_path_period_s, "a finite value > 0 s");
+  require(std::isfinite(global_map_period_s) && global_map_period_s >= 0.0, "global_map_period",
+          global_map_period_s, "a finite value >= 0 s (0: never)");
+  require(!gps_topic.empty(), "gps_topic", "\"\"", "a topic name");
 }
 
 Eigen::Isometry3d NodeConfig::T_base_imu() const {

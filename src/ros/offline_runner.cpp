@@ -5,6 +5,7 @@
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/Imu.h>
+#include <sensor_msgs/NavSatFix.h>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -19,6 +20,7 @@
 #include <set>
 
 #include "pointwise_lio/core/pipeline.hpp"
+#include "pointwise_lio/ros/backend_bridge.hpp"
 #include "pointwise_lio/ros/cloud_adapter.hpp"
 #include "pointwise_lio/ros/extrinsic_tf.hpp"
 #include "pointwise_lio/ros/file_io.hpp"
@@ -26,6 +28,7 @@
 #include "pointwise_lio/ros/input_config.hpp"
 #include "pointwise_lio/ros/node_config.hpp"
 #include "pointwise_lio/ros/params.hpp"
+#include "runner_backend.hpp"
 
 namespace pointwise_lio::ros1 {
 
@@ -34,11 +37,13 @@ struct OfflineRunner::Impl {
   ParamTree tree;
   core::PipelineConfig pipeline_config;
   InputConfig input;
-  NodeConfig node;  // a node YAML's node/ keys; the runner uses only imu_frame / lidar_frame
+  NodeConfig node;  // a node YAML's node/ keys; the runner uses imu_frame, lidar_frame, gps_topic
+  backend::BackendConfig backend;
 
   // Run state.
   RunnerStats stats;
   std::unique_ptr<TumStreamWriter> tum;  // DIR/trajectory.tum, streamed while running
+  std::unique_ptr<RunnerBackend> backend_run;  // backend/enable: true
   std::set<std::string> seen_warnings;
   std::map<std::string, std::string> bag_topics;  // topic -> datatype
 
@@ -51,6 +56,8 @@ struct OfflineRunner::Impl {
              core::Pipeline& pipeline);
   void onCloud(const rosbag::MessageInstance& m, CloudAdapter& cloud, ClockChecker& clock,
                core::Pipeline& pipeline);
+  void onGps(const rosbag::MessageInstance& m);
+  bool gpsOn() const { return backend.enable && backend.gps.enable; }
   void finish(core::Pipeline& pipeline, double wall_s, double cpu_s);
 };
 
@@ -100,9 +107,11 @@ OfflineRunner::OfflineRunner(RunnerOptions options) : impl_(new Impl) {
     for (const auto& assignment : impl_->options.overrides) impl_->tree.set(assignment);
     loadConfigs(impl_->tree, impl_->pipeline_config, impl_->input);
     loadParams(impl_->tree, impl_->node, "node/");
+    loadBackendConfig(impl_->tree, impl_->backend);
     impl_->tree.requireNoUnknownKeys();
     // Bag topics are absolute; a node-relative name ("points") means the root namespace here.
-    for (std::string* topic : {&impl_->input.imu_topic, &impl_->input.lidar_topic}) {
+    for (std::string* topic :
+         {&impl_->input.imu_topic, &impl_->input.lidar_topic, &impl_->node.gps_topic}) {
       if (topic->front() != '/') topic->insert(topic->begin(), '/');
     }
   } catch (...) {
@@ -115,10 +124,11 @@ OfflineRunner::~OfflineRunner() { delete impl_; }
 
 namespace {
 
-std::vector<ParamEntry> allEntries(const core::PipelineConfig& pipeline, const InputConfig& input) {
+std::vector<ParamEntry> allEntries(const core::PipelineConfig& pipeline, const InputConfig& input,
+                                   const backend::BackendConfig& backend) {
   std::vector<ParamEntry> entries = listParams(pipeline);
   for (const std::vector<ParamEntry>& more :
-       {listParams(input), listParams(input.extrinsic, "lidar/")}) {
+       {listParams(input), listParams(input.extrinsic, "lidar/"), listParams(backend, "backend/")}) {
     entries.insert(entries.end(), more.begin(), more.end());
   }
   return entries;
@@ -127,11 +137,13 @@ std::vector<ParamEntry> allEntries(const core::PipelineConfig& pipeline, const I
 }  // namespace
 
 std::string OfflineRunner::parameterListing() const {
-  return formatParams(allEntries(impl_->pipeline_config, impl_->input), &impl_->tree);
+  return formatParams(allEntries(impl_->pipeline_config, impl_->input, impl_->backend),
+                      &impl_->tree);
 }
 
 std::string OfflineRunner::parameterTable() const {
-  std::vector<ParamEntry> entries = allEntries(impl_->pipeline_config, impl_->input);
+  std::vector<ParamEntry> entries =
+      allEntries(impl_->pipeline_config, impl_->input, impl_->backend);
   const std::vector<ParamEntry> node = listParams(impl_->node, "node/");  // used by the node only
   entries.insert(entries.end(), node.begin(), node.end());
   return formatParamsMarkdown(entries);
@@ -172,6 +184,11 @@ void OfflineRunner::Impl::checkTopics(rosbag::Bag& bag) {
           [](const std::string& type) { return type == "sensor_msgs/Imu"; }, "sensor_msgs/Imu");
   require("lidar_topic", input.lidar_topic, &CloudAdapter::isSupportedDatatype,
           "sensor_msgs/PointCloud2 or a Livox CustomMsg");
+  if (gpsOn()) {  // backend/gps/enable: the fixes must be there
+    require("node/gps_topic", node.gps_topic,
+            [](const std::string& type) { return type == "sensor_msgs/NavSatFix"; },
+            "sensor_msgs/NavSatFix");
+  }
 }
 
 // lidar/extrinsic_from_tf: T_imu_lidar = node/imu_frame <- node/lidar_frame from the bag's
@@ -196,6 +213,7 @@ void OfflineRunner::Impl::extrinsicFromBag(rosbag::Bag& bag) {
 }
 
 void OfflineRunner::Impl::collect(const core::ProcessOutput& out) {
+  if (backend_run) backend_run->add(out);
   for (const auto& odometry : out.odometry) tum->add(odometry);
   stats.odometry += out.odometry.size();
   for (const auto& scan : out.scans) {
@@ -250,6 +268,20 @@ void OfflineRunner::Impl::onCloud(const rosbag::MessageInstance& m, CloudAdapter
   pipeline.addScan(result.scan);
 }
 
+void OfflineRunner::Impl::onGps(const rosbag::MessageInstance& m) {
+  sensor_msgs::NavSatFix::ConstPtr msg;
+  try {
+    msg = m.instantiate<sensor_msgs::NavSatFix>();
+  } catch (const std::exception& e) {
+    note("cannot read a message on " + m.getTopic() + ": " + e.what());
+  }
+  if (!msg) return;
+  const double override_s =
+      input.time_source == "receive" ? m.getTime().toSec() : std::nan("");
+  const std::string error = backend_run->addGps(*msg, override_s);
+  if (!error.empty()) note("GPS fix on " + node.gps_topic + " refused: " + error);
+}
+
 void OfflineRunner::Impl::finish(core::Pipeline& pipeline, double wall_s, double cpu_s) {
   stats.wall_seconds = wall_s;
   stats.cpu_seconds = cpu_s;
@@ -263,6 +295,11 @@ void OfflineRunner::Impl::finish(core::Pipeline& pipeline, double wall_s, double
   tum->commit();
   tum.reset();
   writePcd(dir + "/map.pcd", pipeline.mapPoints());
+  if (backend_run) {  // trajectory_corrected.tum, map_global.pcd, loops.csv
+    backend_run->finish(stats.backend);
+    stats.backend_enabled = true;
+    backend_run.reset();
+  }
   stats.peak_rss_mb = peakRssMb();  // after the map copy written to map.pcd
   writeTextFile(dir + "/stats.json", statsToJson(stats));
 }
@@ -280,6 +317,8 @@ RunnerStats OfflineRunner::run() {
   if (s.input.extrinsic.from_tf) s.extrinsicFromBag(bag);
   makeDirectories(s.options.output_dir);
   s.tum = std::make_unique<TumStreamWriter>(s.options.output_dir + "/trajectory.tum");
+  s.backend_run.reset();
+  if (s.backend.enable) s.backend_run = makeRunnerBackend(s.backend, s.options.output_dir);
   const auto wall_start = std::chrono::steady_clock::now();
   const double cpu_start = cpuSeconds();
   core::Pipeline pipeline(s.pipeline_config);
@@ -287,9 +326,15 @@ RunnerStats OfflineRunner::run() {
                      s.pipeline_config.lidar.max_range_m);
   ImuAdapter imu(s.input.imu_input);
   ClockChecker clock(s.input.clock_mismatch_s, s.input.imu_topic, s.input.lidar_topic);
-  rosbag::View view(bag, rosbag::TopicQuery({s.input.imu_topic, s.input.lidar_topic}));
+  std::vector<std::string> topics = {s.input.imu_topic, s.input.lidar_topic};
+  if (s.gpsOn()) topics.push_back(s.node.gps_topic);
+  rosbag::View view(bag, rosbag::TopicQuery(topics));
   s.stats.duration_s = (view.getEndTime() - view.getBeginTime()).toSec();
   for (const rosbag::MessageInstance& m : view) {
+    if (s.gpsOn() && m.getTopic() == s.node.gps_topic) {
+      s.onGps(m);  // nothing new for the pipeline
+      continue;
+    }
     const bool is_imu = m.getTopic() == s.input.imu_topic;
     try {
       if (is_imu) {

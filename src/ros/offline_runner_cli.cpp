@@ -46,7 +46,9 @@ std::string runnerUsage() {
          "               [--set name=value ...] [--quiet]\n"
          "       run_bag [--config A.yaml ...] [--set name=value ...] --print-params [markdown]\n"
          "  Runs pointwise_lio on a bag as fast as the CPU allows (no ROS master) and writes\n"
-         "  DIR/trajectory.tum (IMU frame in the world frame), DIR/map.pcd, DIR/stats.json.\n"
+         "  DIR/trajectory.tum (IMU frame in the world frame), DIR/map.pcd, DIR/stats.json;\n"
+         "  with --set backend/enable=true also DIR/trajectory_corrected.tum (map frame),\n"
+         "  DIR/map_global.pcd and DIR/loops.csv (back-end run synchronously: deterministic).\n"
          "  Config files merge in order (later wins); --set overrides any parameter, e.g.\n"
          "  --set imu/gyro_range=20 --set lidar/extrinsic_translation=[0,0,0.1]\n"
          "  --print-params lists every resolved parameter (units, meaning, origin) and exits.\n";
@@ -106,6 +108,20 @@ void writeSeries(std::ostringstream& out, const char* name, const std::vector<do
   out << "]";
 }
 
+// ",\n  \"backend\": {...}" (stats.json of a run with backend/enable: true).
+void writeBackend(std::ostringstream& out, const RunnerBackendStats& b) {
+  out << ",\n  \"backend\": {\"keyframes\": " << b.keyframes
+      << ", \"keyframe_points\": " << b.keyframe_points << ", \"loops\": " << b.loops
+      << ", \"loop_candidates\": " << b.loop_candidates
+      << ", \"loop_icp_runs\": " << b.loop_icp_runs << ", \"optimizations\": " << b.optimizations
+      << ", \"last_solve_ms\": " << number(b.last_solve_ms)
+      << ", \"backend_ms\": " << number(b.backend_ms) << ", \"gps_messages\": " << b.gps_messages
+      << ", \"gps_used\": " << b.gps_used << ", \"gps_rejected\": " << b.gps_rejected
+      << ", \"gps_refused\": " << b.gps_refused << ", \"gps_no_fix\": " << b.gps_no_fix
+      << ", \"resets\": " << b.resets << ", \"corrected_poses\": " << b.corrected_poses
+      << ", \"max_correction_m\": " << number(b.max_correction_m) << "}";
+}
+
 }  // namespace
 
 std::string statsToJson(const RunnerStats& s) {
@@ -140,6 +156,7 @@ std::string statsToJson(const RunnerStats& s) {
   writeSeries(out, "scan_cpu_ms", s.scan_cpu_ms, "%.3f");
   out << ",\n";
   writeSeries(out, "scan_stamps", s.scan_stamps, "%.9f");
+  if (s.backend_enabled) writeBackend(out, s.backend);
   out << "\n}\n";
   return out.str();
 }
@@ -160,7 +177,19 @@ std::string statsSummary(const RunnerStats& s, const std::string& output_dir) {
   std::string summary = text;
   if (!s.cloud_decision.empty()) summary += " Point times: " + s.cloud_decision + ".";
   if (!s.clock_message.empty()) summary += " " + s.clock_message;
-  return summary + "\nOutputs: " + output_dir + "/{trajectory.tum,map.pcd,stats.json}\n";
+  if (!s.backend_enabled) {
+    return summary + "\nOutputs: " + output_dir + "/{trajectory.tum,map.pcd,stats.json}\n";
+  }
+  const RunnerBackendStats& b = s.backend;
+  std::snprintf(text, sizeof(text),
+                "\nBack-end: %zu keyframes (%zu points), %zu loops (%zu candidates, %zu ICP runs), "
+                "%zu optimisations (last %.1f ms), %.2f s in the back-end; GPS %zu used, %zu "
+                "rejected, %zu refused, %zu without fix; largest correction %.3f m.",
+                b.keyframes, b.keyframe_points, b.loops, b.loop_candidates, b.loop_icp_runs,
+                b.optimizations, b.last_solve_ms, 1e-3 * b.backend_ms, b.gps_used,
+                b.gps_rejected, b.gps_refused, b.gps_no_fix, b.max_correction_m);
+  return summary + text + "\nOutputs: " + output_dir +
+         "/{trajectory.tum,map.pcd,stats.json,trajectory_corrected.tum,map_global.pcd,loops.csv}\n";
 }
 
 int runBagMain(int argc, const char* const* argv) {

@@ -1,139 +1,32 @@
-// Writes the synthetic test recording (synthetic_scene.hpp) as a ROS bag:
-//   make_test_bag OUT.bag [--duration S] [--livox]
-// /imu: sensor_msgs/Imu at 200 Hz (frame imu_link, m/s^2, rad/s, small white noise);
-// /points: sensor_msgs/PointCloud2 at 10 Hz, Ouster-like fields x y z intensity (float32),
-//   t (uint32, ns since the header stamp = sweep start), ring (uint16), frame lidar_link;
-// with --livox the cloud is livox_ros_driver2/CustomMsg on /points instead.
-#include <rosbag/bag.h>
-#include <sensor_msgs/Imu.h>
-#include <sensor_msgs/PointCloud2.h>
-
-#include <cstring>
+// Writes the synthetic test recording (synthetic_bag.hpp) as a ROS bag:
+//   make_test_bag OUT.bag [--duration S] [--livox] [--gps]
 #include <iostream>
-#include <random>
 #include <string>
 
-#include "pointwise_lio/ros/livox_custom_msg.hpp"
-#include "synthetic_scene.hpp"
-
-namespace {
-
-using pointwise_lio::test::LidarPoint;
-using pointwise_lio::test::SceneSettings;
-
-sensor_msgs::Imu imuMessage(const SceneSettings& s, double t, std::mt19937& rng) {
-  std::normal_distribution<double> gyro_noise(0.0, 0.002), accel_noise(0.0, 0.02);
-  Eigen::Vector3d gyro, acc;
-  pointwise_lio::test::imuAt(s, t, gyro, acc);
-  sensor_msgs::Imu msg;
-  msg.header.stamp = ros::Time(t);
-  msg.header.frame_id = "imu_link";
-  msg.orientation_covariance[0] = -1.0;
-  msg.angular_velocity.x = gyro.x() + gyro_noise(rng);
-  msg.angular_velocity.y = gyro.y() + gyro_noise(rng);
-  msg.angular_velocity.z = gyro.z() + gyro_noise(rng);
-  msg.linear_acceleration.x = acc.x() + accel_noise(rng);
-  msg.linear_acceleration.y = acc.y() + accel_noise(rng);
-  msg.linear_acceleration.z = acc.z() + accel_noise(rng);
-  return msg;
-}
-
-void addField(sensor_msgs::PointCloud2& msg, const char* name, std::uint32_t offset,
-              std::uint8_t type) {
-  sensor_msgs::PointField field;
-  field.name = name;
-  field.offset = offset;
-  field.datatype = type;
-  field.count = 1;
-  msg.fields.push_back(field);
-}
-
-sensor_msgs::PointCloud2 cloudMessage(const std::vector<LidarPoint>& points, double t_start) {
-  sensor_msgs::PointCloud2 msg;
-  msg.header.stamp = ros::Time(t_start);
-  msg.header.frame_id = "lidar_link";
-  using sensor_msgs::PointField;
-  addField(msg, "x", 0, PointField::FLOAT32);
-  addField(msg, "y", 4, PointField::FLOAT32);
-  addField(msg, "z", 8, PointField::FLOAT32);
-  addField(msg, "intensity", 12, PointField::FLOAT32);
-  addField(msg, "t", 16, PointField::UINT32);
-  addField(msg, "ring", 20, PointField::UINT16);
-  msg.point_step = 24;
-  msg.height = 1;
-  msg.width = static_cast<std::uint32_t>(points.size());
-  msg.row_step = msg.point_step * msg.width;
-  msg.is_dense = true;
-  msg.data.assign(msg.row_step, 0);
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    std::uint8_t* out = msg.data.data() + i * msg.point_step;
-    const float intensity = 100.0f;
-    const auto t_ns = static_cast<std::uint32_t>(std::lround((points[i].t - t_start) * 1e9));
-    const auto ring = static_cast<std::uint16_t>(points[i].ring);
-    std::memcpy(out, points[i].p_lidar.data(), 12);
-    std::memcpy(out + 12, &intensity, 4);
-    std::memcpy(out + 16, &t_ns, 4);
-    std::memcpy(out + 20, &ring, 2);
-  }
-  return msg;
-}
-
-pointwise_lio::ros1::livox2::CustomMsg livoxMessage(const std::vector<LidarPoint>& points,
-                                                    double t_start) {
-  pointwise_lio::ros1::livox2::CustomMsg msg;
-  msg.header.stamp = ros::Time(t_start);
-  msg.header.frame_id = "lidar_link";
-  msg.timebase = static_cast<std::uint64_t>(std::llround(t_start * 1e9));
-  msg.point_num = static_cast<std::uint32_t>(points.size());
-  for (const LidarPoint& p : points) {
-    pointwise_lio::ros1::livox2::CustomPoint out;
-    out.offset_time = static_cast<std::uint32_t>(std::lround((p.t - t_start) * 1e9));
-    out.x = p.p_lidar.x();
-    out.y = p.p_lidar.y();
-    out.z = p.p_lidar.z();
-    out.reflectivity = 100;
-    out.line = static_cast<std::uint8_t>(p.ring);
-    msg.points.push_back(out);
-  }
-  return msg;
-}
-
-}  // namespace
+#include "synthetic_bag.hpp"
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::cerr << "usage: make_test_bag OUT.bag [--duration S] [--livox]\n";
+    std::cerr << "usage: make_test_bag OUT.bag [--duration S] [--livox] [--gps]\n";
     return 2;
   }
-  double duration_s = 8.0;
-  bool livox = false;
+  pointwise_lio::test::BagOptions options;
   for (int i = 2; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg == "--duration" && i + 1 < argc) duration_s = std::stod(argv[++i]);
-    else if (arg == "--livox") livox = true;
-    else { std::cerr << "make_test_bag: unknown argument " << arg << "\n"; return 2; }
-  }
-  const SceneSettings s;
-  std::mt19937 rng(7);
-  rosbag::Bag bag(argv[1], rosbag::bagmode::Write);
-  const int imu_count = static_cast<int>(duration_s * s.imu_rate_hz);
-  const int scan_count = static_cast<int>(duration_s / s.scan_period_s);
-  int next_scan = 0;
-  for (int i = 0; i < imu_count; ++i) {
-    const double t = s.t0 + i / s.imu_rate_hz;
-    // A sweep is written when it is complete, as a driver publishes it.
-    while (next_scan < scan_count && s.t0 + (next_scan + 1) * s.scan_period_s <= t) {
-      const double t_start = s.t0 + next_scan * s.scan_period_s;
-      const auto points = pointwise_lio::test::sweep(s, t_start);
-      const ros::Time when(t_start + s.scan_period_s);
-      if (livox) bag.write("/points", when, livoxMessage(points, t_start));
-      else bag.write("/points", when, cloudMessage(points, t_start));
-      ++next_scan;
+    if (arg == "--duration" && i + 1 < argc)
+      options.duration_s = std::stod(argv[++i]);
+    else if (arg == "--livox")
+      options.livox = true;
+    else if (arg == "--gps")
+      options.gps = true;
+    else {
+      std::cerr << "make_test_bag: unknown argument " << arg << "\n";
+      return 2;
     }
-    bag.write("/imu", ros::Time(t), imuMessage(s, t, rng));
   }
-  bag.close();
-  std::cout << "make_test_bag: wrote " << imu_count << " IMU messages and " << next_scan
-            << (livox ? " Livox CustomMsg" : " PointCloud2") << " sweeps to " << argv[1] << "\n";
+  const int sweeps = pointwise_lio::test::writeSyntheticBag(argv[1], options);
+  std::cout << "make_test_bag: wrote " << sweeps
+            << (options.livox ? " Livox CustomMsg" : " PointCloud2") << " sweeps"
+            << (options.gps ? " with /gps/fix" : "") << " to " << argv[1] << "\n";
   return 0;
 }

@@ -35,10 +35,12 @@
 
 #include "pointwise_lio/SaveMap.h"
 #include "pointwise_lio/SaveTrajectory.h"
+#include "pointwise_lio/backend/backend.hpp"
 #include "pointwise_lio/core/pipeline.hpp"
 #include "pointwise_lio/ros/file_io.hpp"
 #include "pointwise_lio/ros/input_config.hpp"
 #include "pointwise_lio/ros/input_monitor.hpp"
+#include "pointwise_lio/ros/node_backend.hpp"
 #include "pointwise_lio/ros/node_config.hpp"
 
 namespace pointwise_lio::ros1 {
@@ -232,7 +234,9 @@ class LioNode {
   bool saveMapService(SaveMap::Request& req, SaveMap::Response& res);
   bool saveTrajectoryService(SaveTrajectory::Request& req, SaveTrajectory::Response& res);
   bool resetService(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
-  SaveResult saveMap(const std::string& requested_path);
+  /// The local map (odom frame), or with the back-end the corrected global map (map frame);
+  /// wait_for_backend: after the back-end processed everything (shutdown).
+  SaveResult saveMap(const std::string& requested_path, bool wait_for_backend = false);
   SaveResult saveTrajectory(const std::string& requested_path);
   void saveOnShutdown();
   /// A new spool in node/output_dir, else in $TMPDIR or /tmp.
@@ -251,6 +255,7 @@ class LioNode {
   core::PipelineConfig pipeline_config_;
   InputConfig input_config_;
   NodeConfig config_;
+  backend::BackendConfig backend_config_;
 
   // Worker-owned state (pipeline shared with the services under pipeline_mutex_).
   std::mutex pipeline_mutex_;
@@ -264,6 +269,8 @@ class LioNode {
   std::unique_ptr<ImuAdapter> imu_adapter_;
   std::unique_ptr<ClockChecker> clock_checker_;
   std::unique_ptr<InputMonitor> monitor_;
+  /// backend/enable: keyframes, loops, pose graph, GPS; null when off (thread-safe).
+  std::unique_ptr<NodeBackend> backend_;
   std::string pending_reset_;  ///< reason of a reset requested while publishing
   int last_init_state_ = -1;  ///< core::InitState last logged
   double last_odometry_published_t_ = -1.0;

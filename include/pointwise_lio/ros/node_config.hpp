@@ -44,6 +44,10 @@ struct NodeConfig {
   double imu_gap_warn_s = 0.1;        ///< warn about an IMU gap longer than this
   double imu_rate_drop = 0.5;         ///< warn when the IMU rate falls below this x nominal
   bool check_frames = true;           ///< warn once when a frame_id differs from *_frame
+  // Back-end outputs (backend/enable: true; backend_bridge.hpp).
+  double corrected_path_period_s = 1.0;  ///< ~corrected_path at most this often, when changed
+  double global_map_period_s = 10.0;     ///< ~global_map period (0: never)
+  std::string gps_topic = "/gps/fix";    ///< sensor_msgs/NavSatFix (backend/gps/enable: true)
 
   template <class V>
   void visit(V& v) {
@@ -70,6 +74,10 @@ struct NodeConfig {
     v("imu_gap_warn", imu_gap_warn_s, "s", "warn about IMU gaps longer than this");
     v("imu_rate_drop", imu_rate_drop, "", "warn when the IMU rate falls below this x nominal");
     v("check_frames", check_frames, "", "warn when message frame_ids differ from *_frame");
+    v("corrected_path_period", corrected_path_period_s, "s",
+      "back-end: corrected path at most this often, when it changed");
+    v("global_map_period", global_map_period_s, "s", "back-end: global map period (0: never)");
+    v("gps_topic", gps_topic, "", "back-end: sensor_msgs/NavSatFix topic (backend/gps/enable)");
   }
   /// Throws core::ConfigError naming the parameter (node/<name>).
   void validate() const;

@@ -1,6 +1,8 @@
 // Offline runner: reads a bag through the rosbag C++ API (no master), feeds the same adapters and
 // core::Pipeline the node uses, as fast as the CPU allows, and writes DIR/trajectory.tum,
-// DIR/map.pcd and DIR/stats.json. Executable `run_bag` (src/nodes/offline_runner.cpp).
+// DIR/map.pcd and DIR/stats.json; with backend/enable: true also (back-end synchronous, so the
+// run is deterministic) DIR/trajectory_corrected.tum, DIR/map_global.pcd and DIR/loops.csv.
+// Executable `run_bag` (src/nodes/offline_runner.cpp).
 #pragma once
 
 #include <cstddef>
@@ -24,6 +26,26 @@ struct RunnerOptions {
 /// [--quiet]`. Throws std::invalid_argument with a usage message on bad arguments.
 RunnerOptions parseRunnerArgs(int argc, const char* const* argv);
 std::string runnerUsage();
+
+/// The back-end's figures (backend/enable: true), "backend" in stats.json.
+struct RunnerBackendStats {
+  std::size_t keyframes = 0;
+  std::size_t keyframe_points = 0;     ///< points the keyframes hold (12 B each)
+  std::size_t loops = 0;               ///< accepted loop closures (rows of loops.csv)
+  std::size_t loop_candidates = 0;     ///< radius + Scan Context candidates
+  std::size_t loop_icp_runs = 0;
+  std::size_t optimizations = 0;
+  double last_solve_ms = 0.0;
+  double backend_ms = 0.0;             ///< wall time inside the back-end (synchronous here)
+  std::size_t gps_messages = 0;        ///< NavSatFix messages read
+  std::size_t gps_used = 0;            ///< fixes in the graph
+  std::size_t gps_rejected = 0;        ///< fixes the back-end did not use (sigma, no pose, ...)
+  std::size_t gps_refused = 0;         ///< messages with a bad field (warnings name it)
+  std::size_t gps_no_fix = 0;          ///< status NO_FIX, ignored
+  std::size_t resets = 0;              ///< pipeline resets: the back-end started again
+  std::size_t corrected_poses = 0;     ///< lines of trajectory_corrected.tum
+  double max_correction_m = 0.0;       ///< largest |p_corrected - p_odometry| over those poses
+};
 
 struct RunnerStats {
   std::size_t scans = 0;
@@ -50,6 +72,8 @@ struct RunnerStats {
   std::string cloud_decision;          ///< how point times were read
   std::string clock_message;           ///< clock mismatch diagnosis ("" when none)
   std::vector<std::string> warnings;   ///< distinct adapter warnings / errors (first of each)
+  bool backend_enabled = false;        ///< backend/enable: the outputs below were written
+  RunnerBackendStats backend;
 };
 
 /// Writes stats as JSON text.

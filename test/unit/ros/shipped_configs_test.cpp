@@ -1,11 +1,13 @@
 // Every shipped config/*.yaml loads through the same loader as the node and the runner: no
-// unknown key, no type error, every value valid, and its IMU preset (if any) known.
+// unknown key, no type error, every value valid, its IMU preset (if any) known, and the back-end
+// off (pure odometry unless the user turns it on).
 #include <dirent.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
 #include "pointwise_lio/core/config.hpp"
+#include "pointwise_lio/ros/backend_bridge.hpp"
 #include "pointwise_lio/ros/input_config.hpp"
 #include "pointwise_lio/ros/node_config.hpp"
 #include "pointwise_lio/ros/params.hpp"
@@ -37,11 +39,13 @@ TEST(ShippedConfigs, EachLoadsWithoutUnknownKeysAndValidates) {
     core::PipelineConfig pipeline;
     InputConfig input;
     NodeConfig node;
+    backend::BackendConfig backend;
     try {
       tree.mergeYamlFile(file);
       loadConfigs(tree, pipeline, input);
       loadParams(tree, node, "node/");
       node.validate();
+      loadBackendConfig(tree, backend);
       tree.requireNoUnknownKeys();
     } catch (const std::exception& e) {
       ADD_FAILURE() << e.what();
@@ -50,6 +54,8 @@ TEST(ShippedConfigs, EachLoadsWithoutUnknownKeysAndValidates) {
     EXPECT_FALSE(input.imu_topic.empty());
     EXPECT_FALSE(input.lidar_topic.empty());
     EXPECT_TRUE(input.imu_input.preset == "none" || findImuPreset(input.imu_input.preset));
+    EXPECT_TRUE(tree.has("backend/enable")) << "say backend/enable: false explicitly";
+    EXPECT_FALSE(backend.enable);
   }
 }
 

@@ -1,0 +1,156 @@
+// rostest checker (node_backend.test): the node with backend/enable: true on the synthetic
+// recording (no revisit, no GPS). map -> odom must be published and finite (near identity: no
+// loop), ~corrected_path must hold the keyframes' base poses in the map frame along the
+// odometry, ~global_map must arrive in the map frame, save_map must write the corrected global
+// map and the `backend` diagnostics must count the keyframes.
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
+#include <nav_msgs/Path.h>
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <mutex>
+
+#include "pointwise_lio/SaveMap.h"
+#include "synthetic_scene.hpp"
+#include "test_helpers.hpp"
+
+namespace {
+
+using pointwise_lio::test::waitFor;
+
+struct Received {
+  std::mutex mutex;
+  std::vector<nav_msgs::Odometry> odometry;
+  nav_msgs::Path path;
+  std::size_t path_msgs = 0;
+  std::size_t map_points = 0;
+  std::string map_frame;
+  std::string keyframes_value;  ///< "keyframes" of the `backend` diagnostic status
+};
+
+class NodeBackend : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    pnh_.param<std::string>("ns", ns_, "/pointwise_lio");
+    pnh_.param("bag_duration", bag_duration_, 8.0);
+    subs_.push_back(nh_.subscribe<nav_msgs::Odometry>(
+        ns_ + "/odometry", 5000, [this](const nav_msgs::Odometry::ConstPtr& msg) {
+          std::lock_guard<std::mutex> lock(rx_.mutex);
+          rx_.odometry.push_back(*msg);
+        }));
+    subs_.push_back(nh_.subscribe<nav_msgs::Path>(ns_ + "/corrected_path", 2,
+                                                  [this](const nav_msgs::Path::ConstPtr& msg) {
+                                                    std::lock_guard<std::mutex> lock(rx_.mutex);
+                                                    rx_.path = *msg;
+                                                    ++rx_.path_msgs;
+                                                  }));
+    subs_.push_back(nh_.subscribe<sensor_msgs::PointCloud2>(
+        ns_ + "/global_map", 2, [this](const sensor_msgs::PointCloud2::ConstPtr& msg) {
+          std::lock_guard<std::mutex> lock(rx_.mutex);
+          rx_.map_points = std::max<std::size_t>(rx_.map_points, msg->width * msg->height);
+          rx_.map_frame = msg->header.frame_id;
+        }));
+    subs_.push_back(nh_.subscribe<diagnostic_msgs::DiagnosticArray>(
+        "/diagnostics", 10, [this](const diagnostic_msgs::DiagnosticArray::ConstPtr& msg) {
+          for (const auto& status : msg->status) {
+            if (status.name.find("backend") == std::string::npos) continue;
+            for (const auto& kv : status.values) {
+              if (kv.key != "keyframes") continue;
+              std::lock_guard<std::mutex> lock(rx_.mutex);
+              rx_.keyframes_value = kv.value;
+            }
+          }
+        }));
+  }
+
+  double lastOdometryStamp() {
+    std::lock_guard<std::mutex> lock(rx_.mutex);
+    return rx_.odometry.empty() ? 0.0 : rx_.odometry.back().header.stamp.toSec();
+  }
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle pnh_{"~"};
+  std::string ns_;
+  double bag_duration_ = 8.0;
+  Received rx_;
+  std::vector<ros::Subscriber> subs_;
+};
+
+TEST_F(NodeBackend, CorrectionPathGlobalMapAndSave) {
+  const pointwise_lio::test::SceneSettings scene;
+  tf2_ros::Buffer tf_buffer;
+  tf2_ros::TransformListener tf_listener(tf_buffer);
+  const double t_end = scene.t0 + bag_duration_ - 0.3;
+  ASSERT_TRUE(waitFor([&] { return lastOdometryStamp() >= t_end; }, 60.0 + 3 * bag_duration_))
+      << "odometry did not reach the end of the recording (last stamp " << lastOdometryStamp()
+      << ")";
+
+  // map -> odom from the back-end: finite, and without a loop or GPS (almost) the identity.
+  geometry_msgs::TransformStamped T;
+  try {
+    T = tf_buffer.lookupTransform("map", "odom", ros::Time(0), ros::Duration(1.0));
+  } catch (const tf2::TransformException& error) {
+    FAIL() << "map -> odom does not resolve: " << error.what();
+  }
+  const auto& t = T.transform.translation;
+  const auto& q = T.transform.rotation;
+  for (double v : {t.x, t.y, t.z, q.x, q.y, q.z, q.w}) ASSERT_TRUE(std::isfinite(v));
+  EXPECT_NEAR(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w, 1.0, 1e-6);
+  EXPECT_LT(std::sqrt(t.x * t.x + t.y * t.y + t.z * t.z), 0.05);
+  EXPECT_GT(std::abs(q.w), 0.9999);
+  EXPECT_TRUE(tf_buffer.canTransform("map", "lidar_link", ros::Time(0), ros::Duration(1.0)));
+
+  // Corrected path: keyframes every ~1 m along ~3.7 m, on the odometry (map ~ odom here).
+  ASSERT_TRUE(waitFor(
+      [&] {
+        std::lock_guard<std::mutex> l(rx_.mutex);
+        return rx_.path.poses.size() >= 3;
+      },
+      10.0))
+      << "fewer than 3 keyframe poses on " << ns_ << "/corrected_path";
+  {
+    std::lock_guard<std::mutex> lock(rx_.mutex);
+    EXPECT_EQ(rx_.path.header.frame_id, "map");
+    std::printf("corrected path: %zu poses in %zu messages\n", rx_.path.poses.size(),
+                rx_.path_msgs);
+    for (const geometry_msgs::PoseStamped& pose : rx_.path.poses) {
+      const double stamp = pose.header.stamp.toSec();
+      const auto nearest = std::min_element(rx_.odometry.begin(), rx_.odometry.end(),
+                                            [&](const auto& a, const auto& b) {
+                                              return std::abs(a.header.stamp.toSec() - stamp) <
+                                                     std::abs(b.header.stamp.toSec() - stamp);
+                                            });
+      ASSERT_NE(nearest, rx_.odometry.end());
+      if (std::abs(nearest->header.stamp.toSec() - stamp) > 0.02) continue;  // odometry capped
+      const auto& a = pose.pose.position;
+      const auto& b = nearest->pose.pose.position;
+      EXPECT_LT(std::hypot(a.x - b.x, a.y - b.y, a.z - b.z), 0.05) << "keyframe at " << stamp;
+    }
+
+    // Global map (node/global_map_period 1 s in the test) and its diagnostics.
+    EXPECT_GT(rx_.map_points, 1000u) << "no global map on " << ns_ << "/global_map";
+    EXPECT_EQ(rx_.map_frame, "map");
+    EXPECT_FALSE(rx_.keyframes_value.empty()) << "no `backend` diagnostics with keyframes";
+    if (!rx_.keyframes_value.empty()) EXPECT_GE(std::stoi(rx_.keyframes_value), 3);
+  }
+
+  // save_map writes the corrected global map.
+  const std::string dir = pointwise_lio::test::makeTempDir("pwlio_node_backend");
+  pointwise_lio::SaveMap save;
+  save.request.path = dir + "/global.pcd";
+  ASSERT_TRUE(ros::service::call(ns_ + "/save_map", save));
+  EXPECT_TRUE(save.response.success) << save.response.message;
+  EXPECT_NE(save.response.message.find("global map"), std::string::npos) << save.response.message;
+  const auto pcd = pointwise_lio::test::readPcd(save.request.path);
+  EXPECT_TRUE(pcd.ok) << pcd.error;
+  EXPECT_GT(pcd.points, 1000);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return pointwise_lio::test::runRosTests(argc, argv, "node_backend_test", 2);
+}
