@@ -10,9 +10,11 @@
 //    the up direction of the corrected pose (roll and pitch are observable, yaw is not);
 //  - GPS positions: the antenna position of a node (plus an odometry offset to the fix time)
 //    equals T_map_enu * p_enu, with T_map_enu a yaw + translation estimated with the graph.
-// The first node added is held fixed (it anchors the map frame; with GPS, T_map_enu is
-// estimated instead). Invalid input (unknown node, non-SPD information or covariance,
-// non-finite pose, duplicate id) throws std::invalid_argument.
+// The first node added is held fixed: it anchors the map frame, also with GPS, where T_map_enu
+// is estimated (its yaw is then the first node's heading in ENU, known as well as the GPS
+// near the start and the odometry tying it to the rest determine it). Not thread-safe: one
+// thread adds and optimises (the Backend's worker). Invalid input (unknown node, non-SPD
+// information or covariance, non-finite pose, duplicate id) throws std::invalid_argument.
 #pragma once
 
 #include <Eigen/Core>
@@ -102,6 +104,9 @@ class PoseGraph {
   void setMapFromEnu(const Eigen::Isometry3d& T_map_enu);
   bool hasMapFromEnu() const;
 
+  /// Solves in place, warm-started from the current estimates (later calls refine). With loop
+  /// edges: loop_robust_stages + 1 solves (iterations and solve_ms are their sums);
+  /// initial_cost and final_cost are under the configured losses.
   PoseGraphSummary optimize();
 
   bool hasNode(int id) const;
