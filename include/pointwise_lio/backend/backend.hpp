@@ -35,6 +35,8 @@ struct GpsConfig {
   double min_alignment_distance_m = 10.0;
   /// A fix is tied to the odometry only when a pose exists within this time of it (s).
   double max_time_offset_s = 0.2;
+  /// After new GPS factors the graph is optimised at most once per this much fix time (s).
+  double min_optimize_interval_s = 1.0;
 
   template <class V>
   void visit(V& v) {
@@ -46,6 +48,8 @@ struct GpsConfig {
     v("min_alignment_distance", min_alignment_distance_m, "m",
       "fixes must span this before GPS factors are used");
     v("max_time_offset", max_time_offset_s, "s", "largest fix-to-pose time difference");
+    v("min_optimize_interval", min_optimize_interval_s, "s",
+      "shortest fix time between optimisations triggered by GPS");
   }
   void validate() const;
 };
@@ -54,6 +58,11 @@ struct BackendConfig {
   bool enable = false;               ///< off by default: pure odometry
   bool threaded = true;              ///< loop search + optimisation in a background thread
   double global_map_voxel_m = 0.3;   ///< voxel of globalMap()
+  /// Odometry kept for the poses of scans and GPS fixes (s of data; older fixes are dropped).
+  double odometry_buffer_s = 10.0;
+  /// Rotation drift odometry edges allow per metre travelled (rad/m), added like
+  /// graph/odometry_drift_per_m is for translation.
+  double odometry_rotation_drift_per_m = 1e-3;
   KeyframeConfig keyframe;
   LoopConfig loop;
   PoseGraphConfig graph;
@@ -64,6 +73,9 @@ struct BackendConfig {
     v("enable", enable, "", "run the back-end (keyframes, loop closure, pose graph)");
     v("threaded", threaded, "", "optimise in a background thread");
     v("global_map_voxel", global_map_voxel_m, "m", "voxel size of the corrected global map");
+    v("odometry_buffer", odometry_buffer_s, "s", "odometry kept for scan and GPS fix poses");
+    v("odometry_rotation_drift_per_m", odometry_rotation_drift_per_m, "rad/m",
+      "rotation std added to odometry edges per metre travelled");
     v.section("keyframe", keyframe);
     v.section("loop", loop);
     v.section("graph", graph);
@@ -79,7 +91,12 @@ struct BackendStats {
   std::size_t gps_fixes_rejected = 0;
   std::size_t optimizations = 0;
   double last_solve_ms = 0.0;
+  int last_solve_iterations = 0;
+  bool last_solve_converged = false;
+  double last_solve_final_cost = 0.0;
   std::size_t keyframe_points = 0;   ///< points held by all keyframes (memory: 12 B each)
+  std::size_t scans_without_pose = 0;  ///< scans skipped: no odometry around their t_last
+  bool gps_aligned = false;          ///< T_map_enu initialised
   LoopDetectorStats loop;
 };
 
