@@ -134,7 +134,9 @@ TEST_F(NodeBackend, CorrectionPathGlobalMapAndSave) {
     EXPECT_GT(rx_.map_points, 1000u) << "no global map on " << ns_ << "/global_map";
     EXPECT_EQ(rx_.map_frame, "map");
     EXPECT_FALSE(rx_.keyframes_value.empty()) << "no `backend` diagnostics with keyframes";
-    if (!rx_.keyframes_value.empty()) EXPECT_GE(std::stoi(rx_.keyframes_value), 3);
+    if (!rx_.keyframes_value.empty()) {
+      EXPECT_GE(std::stoi(rx_.keyframes_value), 3);
+    }
   }
 
   // save_map writes the corrected global map.
