@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <memory>
+#include <utility>
 
 #include "../regression/sim_run.hpp"
 #include "pointwise_lio/backend/backend.hpp"
@@ -19,6 +21,7 @@ struct BackendRun {
   double final_odometry_m = 0.0, final_corrected_m = 0.0;  ///< unaligned end-point errors
   BackendStats stats;
   std::vector<LoopClosure> loops;
+  std::vector<CorrectedPose> keyframes;
 };
 
 Eigen::Isometry3d poseOf(const core::Odometry& o) {
@@ -28,13 +31,19 @@ Eigen::Isometry3d poseOf(const core::Odometry& o) {
   return T;
 }
 
-/// Runs the pipeline as sim_run.hpp does, feeding the back-end; scores both trajectories.
-BackendRun runWithBackend(const sim::Recording& rec, const BackendConfig& config) {
+BackendRun score(const sim::Recording& rec, const std::vector<core::Odometry>& odometry,
+                 Backend& backend);
+
+/// Runs the pipeline as sim_run.hpp does, feeding one back-end per config; scores the odometry
+/// and each corrected trajectory.
+std::vector<BackendRun> runWithBackends(const sim::Recording& rec,
+                                        const std::vector<BackendConfig>& configs) {
   core::Pipeline pipeline(regression::configFor(rec));
-  Backend backend(config);
+  std::vector<std::unique_ptr<Backend>> backends;
+  for (const BackendConfig& c : configs) backends.push_back(std::make_unique<Backend>(c));
   std::vector<core::Odometry> odometry;
   auto take = [&](core::ProcessOutput&& out) {
-    backend.add(out);
+    for (auto& backend : backends) backend->add(out);
     odometry.insert(odometry.end(), out.odometry.begin(), out.odometry.end());
   };
   std::size_t next_scan = 0;
@@ -48,6 +57,14 @@ BackendRun runWithBackend(const sim::Recording& rec, const BackendConfig& config
   }
   while (next_scan < rec.scans.size()) pipeline.addScan(rec.scans[next_scan++]);
   take(pipeline.flush());
+  std::vector<BackendRun> runs;
+  for (auto& backend : backends) runs.push_back(score(rec, odometry, *backend));
+  return runs;
+}
+
+/// The odometry's and the back-end's trajectory against the ground truth.
+BackendRun score(const sim::Recording& rec, const std::vector<core::Odometry>& odometry,
+                 Backend& backend) {
   backend.waitIdle();
   // Ground truth in the odometry's frame (gravity-aligned, yaw 0 at the first pose).
   const sim::GroundTruthPose g0 = regression::groundTruthAt(rec.ground_truth, odometry.front().t);
@@ -71,7 +88,33 @@ BackendRun runWithBackend(const sim::Recording& rec, const BackendConfig& config
   r.final_corrected_m = (corrected.back() - truth.back()).norm();
   r.stats = backend.stats();
   r.loops = backend.loops();
+  r.keyframes = backend.keyframePoses();
   return r;
+}
+
+BackendRun runWithBackend(const sim::Recording& rec, const BackendConfig& config) {
+  return runWithBackends(rec, {config}).front();
+}
+
+/// Largest disagreement of an accepted loop's T_match_query with the ground truth's relative
+/// pose of the two keyframes: translation (m) and rotation (rad).
+std::pair<double, double> worstLoopError(const sim::Recording& rec, const BackendRun& r) {
+  auto truthAt = [&](double t) {
+    const sim::GroundTruthPose g = regression::groundTruthAt(rec.ground_truth, t);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = g.q_world_imu.toRotationMatrix();
+    T.translation() = g.p_world_imu;
+    return T;
+  };
+  double worst_m = 0.0, worst_rad = 0.0;
+  for (const LoopClosure& l : r.loops) {
+    const Eigen::Isometry3d T_true = truthAt(r.keyframes[l.match_id].t).inverse() *
+                                     truthAt(r.keyframes[l.query_id].t);
+    const Eigen::Isometry3d E = T_true.inverse() * l.T_match_query;
+    worst_m = std::max(worst_m, E.translation().norm());
+    worst_rad = std::max(worst_rad, Eigen::AngleAxisd(E.linear()).angle());
+  }
+  return {worst_m, worst_rad};
 }
 
 void printRun(const char* name, const BackendRun& r) {
@@ -116,6 +159,11 @@ TEST(BackendPipelineSim, ClosedLapGetsALoopAndIsNoWorse) {
   const BackendRun r = runWithBackend(rec, backendConfig());
   printRun("campus loop 120 s", r);
   ASSERT_GE(r.stats.loops_accepted, 1u);
+  const auto [loop_m, loop_rad] = worstLoopError(rec, r);
+  std::printf("[figures] campus loop: worst loop error against the truth %.4f m, %.3f deg\n",
+              loop_m, loop_rad * 180 / M_PI);
+  EXPECT_LT(loop_m, 0.05);
+  EXPECT_LT(loop_rad, 0.005);
   for (const LoopClosure& l : r.loops) {
     EXPECT_GE(l.query_id - l.match_id, 200) << "a loop to the start of the lap, not nearby";
   }
@@ -128,10 +176,25 @@ TEST(BackendPipelineSim, ClosedLapGetsALoopAndIsNoWorse) {
 }
 
 TEST(BackendPipelineSim, RunThatNeverRevisitsHasNoLoop) {
-  // Handheld at 1.3 m/s for 90 s: 115 m along the 304 m campus track, never back.
+  // Handheld at 1.3 m/s for 90 s: 115 m along the 304 m campus track, never back. A second
+  // back-end with a permissive search (40 m radius, Scan Context distance up to 0.5) gets
+  // candidates: whatever it accepts must agree with the ground truth (two keyframes that see
+  // the same buildings from 30 m apart are a valid, not a false, loop).
   const sim::Recording rec = campus("handheld", 90.0);
-  const BackendRun r = runWithBackend(rec, backendConfig());
+  BackendConfig permissive = backendConfig();
+  permissive.loop.search_radius_m = 40.0;
+  permissive.loop.descriptor.max_distance = 0.5;
+  const std::vector<BackendRun> runs = runWithBackends(rec, {backendConfig(), permissive});
+  const BackendRun& r = runs[0];
   printRun("campus handheld 90 s", r);
+  printRun("campus handheld 90 s, permissive search", runs[1]);
+  const auto [loop_m, loop_rad] = worstLoopError(rec, runs[1]);
+  std::printf("[figures] permissive: worst loop error against the truth %.4f m, %.3f deg\n",
+              loop_m, loop_rad * 180 / M_PI);
+  EXPECT_GT(runs[1].stats.loop.icp_runs, 20u) << "the permissive search verifies candidates";
+  EXPECT_LT(loop_m, 0.1);
+  EXPECT_LT(loop_rad, 0.01);
+  EXPECT_LE(runs[1].ate_corrected_m, runs[1].ate_odometry_m + 0.005);
   EXPECT_GE(r.stats.keyframes, 80u);
   EXPECT_GT(r.stats.loop.queries, 50u);
   EXPECT_EQ(r.stats.loops_accepted, 0u);
