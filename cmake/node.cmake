@@ -41,6 +41,13 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND make_test_bag ${PWLIO_TEST_BAG} --duration 8
     DEPENDS make_test_bag COMMENT "Writing the synthetic test recording")
   add_custom_target(pwlio_test_bag DEPENDS ${PWLIO_TEST_BAG})
+  # The same recording with NavSatFix on /gps/fix (the back-end rostest).
+  set(PWLIO_TEST_GPS_BAG ${CMAKE_CURRENT_BINARY_DIR}/test_data/synthetic_gps.bag)
+  add_custom_command(OUTPUT ${PWLIO_TEST_GPS_BAG}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/test_data
+    COMMAND make_test_bag ${PWLIO_TEST_GPS_BAG} --duration 8 --gps
+    DEPENDS make_test_bag COMMENT "Writing the synthetic test recording with GPS")
+  add_custom_target(pwlio_test_gps_bag DEPENDS ${PWLIO_TEST_GPS_BAG})
 
   set(PWLIO_ROS_CHECKERS node_outputs bad_input shutdown_save)
   if(PWLIO_ROS_HAVE_BACKEND)
@@ -66,7 +73,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/bad_input.test
     DEPENDENCIES test_bad_input lio_node)
   if(PWLIO_ROS_HAVE_BACKEND)  # the back-end in the node (cmake/ros.cmake)
-    add_rostest(${PROJECT_SOURCE_DIR}/test/ros/node_backend.test ARGS bag:=${PWLIO_TEST_BAG}
-      DEPENDENCIES test_node_backend pwlio_test_bag lio_node)
+    add_dependencies(tests pwlio_test_gps_bag)
+    add_rostest(${PROJECT_SOURCE_DIR}/test/ros/node_backend.test ARGS bag:=${PWLIO_TEST_GPS_BAG}
+      DEPENDENCIES test_node_backend pwlio_test_gps_bag lio_node)
   endif()
 endif()

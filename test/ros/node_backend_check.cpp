@@ -1,5 +1,5 @@
-// rostest checker (node_backend.test): the node with backend/enable: true on the synthetic
-// recording (no revisit, no GPS). map -> odom must be published and finite (near identity: no
+// rostest checker (node_backend.test): the node with backend/enable: true and GPS on the
+// synthetic recording with /gps/fix (no revisit). map -> odom must be published and finite (near identity: no
 // loop), ~corrected_path must hold the keyframes' base poses in the map frame along the
 // odometry, ~global_map must arrive in the map frame, save_map must write the corrected global
 // map and the `backend` diagnostics must count the keyframes.
@@ -11,6 +11,7 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <map>
 #include <mutex>
 
 #include "pointwise_lio/SaveMap.h"
@@ -28,7 +29,7 @@ struct Received {
   std::size_t path_msgs = 0;
   std::size_t map_points = 0;
   std::string map_frame;
-  std::string keyframes_value;  ///< "keyframes" of the `backend` diagnostic status
+  std::map<std::string, std::string> diagnostics;  ///< values of the `backend` status
 };
 
 class NodeBackend : public ::testing::Test {
@@ -57,11 +58,8 @@ class NodeBackend : public ::testing::Test {
         "/diagnostics", 10, [this](const diagnostic_msgs::DiagnosticArray::ConstPtr& msg) {
           for (const auto& status : msg->status) {
             if (status.name.find("backend") == std::string::npos) continue;
-            for (const auto& kv : status.values) {
-              if (kv.key != "keyframes") continue;
-              std::lock_guard<std::mutex> lock(rx_.mutex);
-              rx_.keyframes_value = kv.value;
-            }
+            std::lock_guard<std::mutex> lock(rx_.mutex);
+            for (const auto& kv : status.values) rx_.diagnostics[kv.key] = kv.value;
           }
         }));
   }
@@ -133,10 +131,19 @@ TEST_F(NodeBackend, CorrectionPathGlobalMapAndSave) {
     // Global map (node/global_map_period 1 s in the test) and its diagnostics.
     EXPECT_GT(rx_.map_points, 1000u) << "no global map on " << ns_ << "/global_map";
     EXPECT_EQ(rx_.map_frame, "map");
-    EXPECT_FALSE(rx_.keyframes_value.empty()) << "no `backend` diagnostics with keyframes";
-    if (!rx_.keyframes_value.empty()) {
-      EXPECT_GE(std::stoi(rx_.keyframes_value), 3);
-    }
+    // The bag's /gps/fix: 40 messages at 5 Hz, the 3rd without fix, the 5th with a NaN latitude.
+    auto value = [&](const char* key) {
+      const auto it = rx_.diagnostics.find(key);
+      return it == rx_.diagnostics.end() ? -1 : std::stoi(it->second);
+    };
+    EXPECT_GE(value("keyframes"), 3) << "no `backend` diagnostics with keyframes";
+    EXPECT_GE(value("GPS messages received"), 35);
+    EXPECT_EQ(value("GPS fixes refused (message)"), 1);
+    EXPECT_EQ(value("GPS messages without fix"), 1);
+    EXPECT_GT(value("GPS fixes used"), 10);
+    std::printf("backend diagnostics: keyframes %d, GPS used %d, rejected %d, aligned %s\n",
+                value("keyframes"), value("GPS fixes used"), value("GPS fixes rejected (back-end)"),
+                rx_.diagnostics["GPS aligned (map <- ENU)"].c_str());
   }
 
   // save_map writes the corrected global map.
