@@ -150,12 +150,15 @@ void Backend::add(const core::ProcessOutput& output) {
     if (e.action == core::HealthAction::kReset) t_reset = std::max(t_reset, e.t);
   }
   if (t_reset > -1e300) reset();
+  // Fixes are tied after the scans, so that a fix finds the keyframe its output made.
+  std::lock_guard<std::mutex> lock(impl_->input_mutex);
   for (const core::Odometry& o : output.odometry) {
-    if (o.t >= t_reset) addOdometry(o);
+    if (o.t >= t_reset) impl_->odometry.add(o);
   }
   for (const core::ScanReport& s : output.scans) {
-    if (s.t_first >= t_reset) addScan(s);
+    if (s.t_first >= t_reset) impl_->addScan(s);
   }
+  impl_->resolveWaitingGps();
 }
 
 void Backend::addOdometry(const core::Odometry& odometry) {

@@ -236,6 +236,65 @@ TEST(Backend, GpsWithoutEnoughSpanStaysUnaligned) {
   EXPECT_TRUE(backend.T_map_odom().isApprox(Eigen::Isometry3d::Identity(), 1e-12));
 }
 
+TEST(Backend, GpsFixesAheadOfTheOdometryWaitForIt) {
+  // Each fix is fed 1 s before the odometry of its time arrives (a receiver ahead of the LiDAR
+  // pipeline): the same fixes are used as when they come late.
+  const test::SyntheticRun run = test::makeRun(scene(), 30.0, 0.05);
+  BackendConfig c = testConfig(false);
+  c.loop.enable = false;
+  c.gps.enable = true;
+  Backend early(c), late(c);
+  const Eigen::Isometry3d T_enu_world = enuFromWorld(-60.0);
+  auto fixAt = [&](std::size_t k) {
+    GpsFix fix;
+    fix.t = run.t[k];
+    fix.p_enu = T_enu_world * run.T_true[k].translation();
+    fix.covariance_enu = Eigen::Matrix3d::Identity() * 0.01;
+    return fix;
+  };
+  std::size_t next_early = 0, next_late = 0;
+  for (const core::ProcessOutput& out : run.outputs) {
+    const double t = out.scans.back().t_last;
+    for (; next_early < run.t.size() && run.t[next_early] <= t + 1.0; next_early += 25) {
+      early.addGps(fixAt(next_early));
+    }
+    early.add(out);
+    late.add(out);
+    for (; next_late < run.t.size() && run.t[next_late] <= t; next_late += 25) {
+      late.addGps(fixAt(next_late));
+    }
+  }
+  EXPECT_EQ(early.stats().gps_fixes_used, late.stats().gps_fixes_used);
+  EXPECT_GE(late.stats().gps_fixes_used, 55u);
+  Eigen::Isometry3d a, b;
+  ASSERT_TRUE(early.mapFromEnu(&a));
+  ASSERT_TRUE(late.mapFromEnu(&b));
+  EXPECT_TRUE(a.isApprox(b, 1e-6));
+  const double yaw = std::atan2(a.linear()(1, 0), a.linear()(0, 0)) * 180 / M_PI;
+  EXPECT_NEAR(yaw, 60.0, 1.0);
+}
+
+TEST(OdometryBuffer, InterpolatesWithinTheGapAndRefusesOutside) {
+  detail::OdometryBuffer buffer(1.0);
+  for (int i = 0; i <= 300; ++i) {
+    core::Odometry o;
+    o.t = 10.0 + 0.01 * i;
+    o.p_world_imu = Eigen::Vector3d(o.t, 0.0, 0.0);
+    o.q_world_imu = Eigen::Quaterniond(Eigen::AngleAxisd(o.t, Eigen::Vector3d::UnitZ()));
+    buffer.add(o);
+    if (i == 150) buffer.add(o);  // a repeated time is ignored
+  }
+  EXPECT_NEAR(buffer.oldest(), 13.0 - 1.0, 0.011) << "only the last second is kept";
+  const auto mid = buffer.at(12.345, 0.05);
+  ASSERT_TRUE(mid);
+  EXPECT_NEAR(mid->T_odom_imu.translation().x(), 12.345, 1e-9);
+  const Eigen::Matrix3d R = mid->T_odom_imu.linear();
+  EXPECT_NEAR(std::atan2(R(1, 0), R(0, 0)), 12.345 - 4 * M_PI, 1e-9);
+  EXPECT_TRUE(buffer.at(13.03, 0.05));    // just past the newest: the newest pose
+  EXPECT_FALSE(buffer.at(13.2, 0.05));    // too far past it
+  EXPECT_FALSE(buffer.at(11.5, 0.05));    // older than the buffer
+}
+
 TEST(BackendMath, OdometryEdgeInformationUsesTheGrowthAndTheFloors) {
   Keyframe a, b;
   b.T_odom_imu.translation() = Eigen::Vector3d(2.0, 0.0, 0.0);
