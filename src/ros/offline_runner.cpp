@@ -128,7 +128,8 @@ std::vector<ParamEntry> allEntries(const core::PipelineConfig& pipeline, const I
                                    const backend::BackendConfig& backend) {
   std::vector<ParamEntry> entries = listParams(pipeline);
   for (const std::vector<ParamEntry>& more :
-       {listParams(input), listParams(input.extrinsic, "lidar/"), listParams(backend, "backend/")}) {
+       {listParams(input), listParams(input.extrinsic, "lidar/"),
+        listParams(backend, "backend/")}) {
     entries.insert(entries.end(), more.begin(), more.end());
   }
   return entries;

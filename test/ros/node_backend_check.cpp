@@ -1,8 +1,8 @@
 // rostest checker (node_backend.test): the node with backend/enable: true and GPS on the
-// synthetic recording with /gps/fix (no revisit). map -> odom must be published and finite (near identity: no
-// loop), ~corrected_path must hold the keyframes' base poses in the map frame along the
-// odometry, ~global_map must arrive in the map frame, save_map must write the corrected global
-// map and the `backend` diagnostics must count the keyframes.
+// synthetic recording with /gps/fix (no revisit). map -> odom must be published and finite
+// (near identity: no loop), ~corrected_path must hold the keyframes' base poses in the map
+// frame along the odometry, ~global_map must arrive in the map frame, save_map must write the
+// corrected global map and the `backend` diagnostics must count the keyframes and GPS fixes.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
