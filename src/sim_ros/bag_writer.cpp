@@ -107,8 +107,17 @@ BagWriter::BagWriter(const std::string& path, const Recording& rec, const BagOpt
   bag_.open(path, rosbag::bagmode::Write);
 }
 
+void BagWriter::writeGps(const GpsSample& fix) {
+  const auto seq = static_cast<std::uint32_t>(next_gps_++);
+  bag_.write(kGpsTopic, ros::Time(fix.t), gpsMessage(fix, seq));
+}
+
 void BagWriter::writeImuUntil(const Recording& rec, double t) {
   while (next_imu_ < rec.imu.size() && rec.imu[next_imu_].t <= t) {
+    // A fix goes before the first IMU sample that is not earlier than it.
+    while (next_gps_ < rec.gps.size() && rec.gps[next_gps_].t <= rec.imu[next_imu_].t) {
+      writeGps(rec.gps[next_gps_]);
+    }
     const auto seq = static_cast<std::uint32_t>(next_imu_);
     bag_.write(rec.lidar.imu_topic, ros::Time(rec.imu[next_imu_].t),
                imuMessage(rec, next_imu_, seq));
@@ -141,6 +150,7 @@ BagDescription BagWriter::finish(const Recording& rec) {
   {
     ScopedTimer timer(busy_s_);
     writeImuUntil(rec, 1e300);
+    while (next_gps_ < rec.gps.size()) writeGps(rec.gps[next_gps_]);
     bag_.close();
   }
   return described();
@@ -148,6 +158,10 @@ BagDescription BagWriter::finish(const Recording& rec) {
 
 void BagWriter::writePendingImuUntil(const Recording& header, double t) {
   while (!pending_imu_.empty() && pending_imu_.front().t <= t) {
+    while (!pending_gps_.empty() && pending_gps_.front().t <= pending_imu_.front().t) {
+      writeGps(pending_gps_.front());
+      pending_gps_.pop_front();
+    }
     const auto seq = static_cast<std::uint32_t>(next_imu_++);
     const core::ImuSample& s = pending_imu_.front();
     bag_.write(header.lidar.imu_topic, ros::Time(s.t), imuMessage(header, s, seq));
@@ -158,6 +172,8 @@ void BagWriter::writePendingImuUntil(const Recording& header, double t) {
 void BagWriter::addImu(const Recording&, const core::ImuSample& sample) {
   pending_imu_.push_back(sample);
 }
+
+void BagWriter::addGps(const Recording&, const GpsSample& fix) { pending_gps_.push_back(fix); }
 
 void BagWriter::addStreamedScan(const Recording& header, const core::Scan& scan,
                                 const ScanChannels& channels) {
@@ -171,6 +187,7 @@ BagDescription BagWriter::finishStreamed(const Recording& header) {
   {
     ScopedTimer timer(busy_s_);
     writePendingImuUntil(header, 1e300);
+    for (; !pending_gps_.empty(); pending_gps_.pop_front()) writeGps(pending_gps_.front());
     bag_.close();
   }
   return described();

@@ -1,5 +1,5 @@
 // Writes a Recording as a ROS 1 bag through the rosbag C++ API: IMU and LiDAR messages in
-// the real drivers' layouts, in record-time order (IMU at its stamp, a scan when its sweep
+// the real drivers' layouts (and GPS fixes as sensor_msgs/NavSatFix on /gps/fix when enabled), in record-time order (IMU at its stamp, a scan when its sweep
 // ends). Deterministic: the same recording gives the same bytes. Scans can be streamed in as
 // simulate() makes them (BagWriter), so long recordings need little memory.
 #pragma once
@@ -36,6 +36,7 @@ class BagWriter {
   // Streaming (simulateStream): `header` has no samples; IMU samples are queued and written
   // in time order before the first scan whose sweep ends after them. Same bytes as above.
   void addImu(const Recording& header, const core::ImuSample& sample);
+  void addGps(const Recording& header, const GpsSample& fix);
   void addStreamedScan(const Recording& header, const core::Scan& scan,
                        const ScanChannels& channels);
   BagDescription finishStreamed(const Recording& header);
@@ -43,6 +44,7 @@ class BagWriter {
  private:
   void writeImuUntil(const Recording& rec, double t);
   void writePendingImuUntil(const Recording& header, double t);
+  void writeGps(const GpsSample& fix);
   void writeScanMessage(const Recording& rec, const core::Scan& scan,
                         const ScanChannels& channels);
   BagDescription described();  ///< after closing: write time and size
@@ -52,6 +54,8 @@ class BagWriter {
   rosbag::Bag bag_;
   std::size_t next_imu_ = 0;  ///< IMU messages written (their seq)
   std::deque<core::ImuSample> pending_imu_;
+  std::size_t next_gps_ = 0;  ///< GPS messages written (their seq)
+  std::deque<GpsSample> pending_gps_;
   std::uint32_t scan_seq_ = 0;
   double busy_s_ = 0.0;  ///< wall time spent writing
 };

@@ -215,4 +215,19 @@ sensor_msgs::Imu imuMessage(const Recording& rec, const core::ImuSample& s, std:
   return msg;
 }
 
+sensor_msgs::NavSatFix gpsMessage(const GpsSample& fix, std::uint32_t seq) {
+  sensor_msgs::NavSatFix msg;
+  msg.header = header(fix.t, kGpsFrame, seq);
+  msg.status.status = sensor_msgs::NavSatStatus::STATUS_FIX;
+  msg.status.service = sensor_msgs::NavSatStatus::SERVICE_GPS;
+  msg.latitude = fix.latitude_deg;
+  msg.longitude = fix.longitude_deg;
+  msg.altitude = fix.altitude_m;
+  for (int r = 0; r < 3; ++r) {  // ENU, row-major, as NavSatFix defines it
+    for (int c = 0; c < 3; ++c) msg.position_covariance[3 * r + c] = fix.covariance_enu(r, c);
+  }
+  msg.position_covariance_type = sensor_msgs::NavSatFix::COVARIANCE_TYPE_DIAGONAL_KNOWN;
+  return msg;
+}
+
 }  // namespace pointwise_lio::sim

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <sensor_msgs/Imu.h>
+#include <sensor_msgs/NavSatFix.h>
 #include <sensor_msgs/PointCloud2.h>
 
 #include "pointwise_lio/ros/livox_custom_msg.hpp"
@@ -46,5 +47,13 @@ Msg livoxCustomMsg(const ScanView& v);
 sensor_msgs::Imu imuMessage(const Recording& rec, size_t index, std::uint32_t seq);
 /// The same for one sample; `rec` needs only its config and LiDAR spec (a streamed header).
 sensor_msgs::Imu imuMessage(const Recording& rec, const core::ImuSample& s, std::uint32_t seq);
+
+/// GPS fixes: topic and frame of the simulated receiver.
+inline constexpr const char* kGpsTopic = "/gps/fix";
+inline constexpr const char* kGpsFrame = "gps_link";
+
+/// sensor_msgs/NavSatFix: status FIX (GPS service), WGS84 position, ENU covariance
+/// (DIAGONAL_KNOWN).
+sensor_msgs::NavSatFix gpsMessage(const GpsSample& fix, std::uint32_t seq);
 
 }  // namespace pointwise_lio::sim

@@ -11,6 +11,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "bag_writer.hpp"
 #include "pointwise_lio/sim/recording_files.hpp"
@@ -28,8 +29,8 @@ struct Options {
 };
 
 const char* kUsage =
-    "usage: simulate --scene campus|warehouse|corridor --trajectory "
-    "handheld|legged|drone|aggressive|loop\n"
+    "usage: simulate --scene campus|warehouse|corridor|park --trajectory "
+    "handheld|legged|drone|aggressive|loop|long_loop|long_open\n"
     "         --lidar ouster_os1_64|ouster_os1_128|velodyne_vlp16|livox_avia|livox_mid360|"
     "hesai_xt32\n"
     "         --duration S --seed N --output DIR [options]\n"
@@ -39,7 +40,10 @@ const char* kUsage =
     "         --imu-jitter S  --imu-dropout P  --noise-free  --range-noise M  --dropout P\n"
     "         --columns N (Ouster)  --extrinsic x,y,z,qx,qy,qz,qw  --time-offset S\n"
     "         --start-time S  --livox-custom-msg  --livox-driver 1|2  --no-time-field\n"
-    "         --compression none|bz2|lz4  --no-bag\n";
+    "         --compression none|bz2|lz4  --no-bag\n"
+    "GPS:     --gps  --gps-rate HZ  --gps-noise H[,V] (m)  --gps-outage START:END[,START:END..]\n"
+    "         --gps-outage-rate R (1/s)  --gps-outage-duration S  --gps-origin LAT,LON,ALT\n"
+    "         --gps-yaw DEG (world x axis from east, counter-clockwise)  --gps-lever-arm X,Y,Z\n";
 
 double number(const std::string& flag, const std::string& text) {
   char* end = nullptr;
@@ -59,6 +63,30 @@ void parseExtrinsic(const std::string& text, sim::SimConfig& c) {
   c.use_model_extrinsic = false;
   c.p_imu_lidar = Eigen::Vector3d(v[0], v[1], v[2]);
   c.q_imu_lidar = Eigen::Quaterniond(v[6], v[3], v[4], v[5]).normalized();
+}
+
+std::vector<double> numbers(const std::string& flag, const std::string& text, char sep,
+                            std::size_t min_count, std::size_t max_count) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, sep)) out.push_back(number(flag, item));
+  if (out.size() < min_count || out.size() > max_count) {
+    throw std::invalid_argument(flag + ": expected " + std::to_string(min_count) +
+                                (max_count > min_count ? "-" + std::to_string(max_count) : "") +
+                                " values separated by '" + sep + "': " + text);
+  }
+  return out;
+}
+
+/// "10:20,50:65" -> outages [10, 20] and [50, 65] s.
+void parseOutages(const std::string& flag, const std::string& text, sim::GpsSimConfig& g) {
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const std::vector<double> v = numbers(flag, item, ':', 2, 2);
+    g.outages.emplace_back(v[0], v[1]);
+  }
 }
 
 using Setter = std::function<void(Options&, const std::string& flag, const std::string& value)>;
@@ -112,6 +140,36 @@ const std::map<std::string, Setter>& valueFlags() {
       {"--compression",
        [](Options& o, const std::string&, const std::string& v) { o.bag.compression = v; }},
       {"--output", [](Options& o, const std::string&, const std::string& v) { o.output = v; }},
+      {"--gps-rate", [](Options& o, const std::string& f, const std::string& v) {
+         o.config.gps.rate_hz = number(f, v);
+       }},
+      {"--gps-noise", [](Options& o, const std::string& f, const std::string& v) {
+         const std::vector<double> n = numbers(f, v, ',', 1, 2);
+         o.config.gps.horizontal_noise_m = n[0];
+         o.config.gps.vertical_noise_m = n.size() > 1 ? n[1] : 2.0 * n[0];
+       }},
+      {"--gps-outage", [](Options& o, const std::string& f, const std::string& v) {
+         parseOutages(f, v, o.config.gps);
+       }},
+      {"--gps-outage-rate", [](Options& o, const std::string& f, const std::string& v) {
+         o.config.gps.outage_rate_per_s = number(f, v);
+       }},
+      {"--gps-outage-duration", [](Options& o, const std::string& f, const std::string& v) {
+         o.config.gps.outage_duration_s = number(f, v);
+       }},
+      {"--gps-origin", [](Options& o, const std::string& f, const std::string& v) {
+         const std::vector<double> n = numbers(f, v, ',', 3, 3);
+         o.config.gps.origin_latitude_deg = n[0];
+         o.config.gps.origin_longitude_deg = n[1];
+         o.config.gps.origin_altitude_m = n[2];
+       }},
+      {"--gps-yaw", [](Options& o, const std::string& f, const std::string& v) {
+         o.config.gps.yaw_enu_world_rad = number(f, v) * M_PI / 180.0;
+       }},
+      {"--gps-lever-arm", [](Options& o, const std::string& f, const std::string& v) {
+         const std::vector<double> n = numbers(f, v, ',', 3, 3);
+         o.config.gps.lever_arm_imu = Eigen::Vector3d(n[0], n[1], n[2]);
+       }},
   };
   return flags;
 }
@@ -123,6 +181,7 @@ void parseSwitch(const std::string& flag, Options& o) {
   else if (flag == "--livox-custom-msg") o.bag.livox_custom_msg = true;
   else if (flag == "--no-time-field") o.bag.time_field = false;
   else if (flag == "--no-bag") o.write_bag = false;
+  else if (flag == "--gps") o.config.gps.enable = true;
   else throw std::invalid_argument("unknown option " + flag + "\n" + kUsage);
 }
 
@@ -170,6 +229,9 @@ sim::Recording simulateToFiles(const Options& o, sim::BagDescription& bag) {
   stream.on_scan = [&](const pointwise_lio::core::Scan& scan, const sim::ScanChannels& ch) {
     writer->addStreamedScan(header, scan, ch);
   };
+  stream.on_gps = [&](const sim::GpsSample& fix) {
+    if (writer) writer->addGps(header, fix);
+  };
   sim::Recording rec = sim::simulateStream(config, stream);
   tum.close();
   bag = writer ? writer->finishStreamed(rec) : sim::describeBag(rec, o.bag);
@@ -188,10 +250,11 @@ int main(int argc, char** argv) {
     sim::writeMetaYaml((dir / "meta.yaml").string(), rec, bag);
     sim::writeOdometryYaml((dir / "pointwise_lio.yaml").string(), rec, bag);
     std::printf("simulate: %s/%s/%s %.1f s: %zu IMU samples, %zu scans, %zu points in %.2f s "
-                "(of which writing the %.1f MB bag %.2f s) -> %s\n",
+                "(of which writing the %.1f MB bag %.2f s), %zu GPS fixes -> %s\n",
                 o.config.scene.c_str(), o.config.trajectory.c_str(), o.config.lidar.c_str(),
                 o.config.duration_s, rec.imu_count, rec.scan_count, rec.point_count,
-                rec.generation_time_s, bag.bag_size_mb, bag.write_time_s, o.output.c_str());
+                rec.generation_time_s, bag.bag_size_mb, bag.write_time_s, rec.gps_count,
+                o.output.c_str());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "simulate: error: %s\n", e.what());

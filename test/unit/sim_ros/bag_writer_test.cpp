@@ -1,10 +1,14 @@
 // Bag writer: the same seed gives the same bytes; bags open with rosbag C++ and Python; every
 // model's cloud has its driver's exact layout with times that match the recording; the IMU
-// has no orientation; pointwise_lio.yaml loads with the package's parameter loader.
+// has no orientation; GPS fixes are NavSatFix messages in time order, the same streamed as
+// stored; pointwise_lio.yaml loads with the package's parameter loader.
+#include "../../../src/sim_ros/bag_writer.hpp"
+
 #include <gtest/gtest.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/Imu.h>
+#include <sensor_msgs/NavSatFix.h>
 #include <sensor_msgs/PointCloud2.h>
 
 #include <cstdlib>
@@ -15,7 +19,6 @@
 #include <map>
 #include <memory>
 
-#include "../../../src/sim_ros/bag_writer.hpp"
 #include "pointwise_lio/core/config.hpp"
 #include "pointwise_lio/ros/input_config.hpp"
 #include "pointwise_lio/ros/livox_custom_msg.hpp"
@@ -60,12 +63,13 @@ TEST(BagWriter, SameSeedSameBytes) {
   writeBag((dir / "c.bag").string(), simulate(other), o);
   // Streamed while simulating (what scripts/simulate does): the same bytes again.
   std::unique_ptr<BagWriter> writer;
-  const Recording rec = simulate(
-      shortConfig("velodyne_vlp16"),
-      [&](const Recording& so_far, const core::Scan& scan, const ScanChannels& channels) {
-        if (!writer) writer = std::make_unique<BagWriter>((dir / "d.bag").string(), so_far, o);
-        writer->addScan(so_far, scan, channels);
-      });
+  const Recording rec =
+      simulate(shortConfig("velodyne_vlp16"),
+               [&](const Recording& so_far, const core::Scan& scan, const ScanChannels& channels) {
+                 if (!writer)
+                   writer = std::make_unique<BagWriter>((dir / "d.bag").string(), so_far, o);
+                 writer->addScan(so_far, scan, channels);
+               });
   ASSERT_TRUE(writer);
   writer->finish(rec);
   EXPECT_EQ(bytes(dir / "a.bag"), bytes(dir / "d.bag"));
@@ -110,6 +114,66 @@ TEST(BagWriter, StreamedRecordingSameBytesAsStored) {
   EXPECT_GT(fs::file_size(dir / "stored.bag"), 10000u);
   EXPECT_EQ(bytes(dir / "stored.bag"), bytes(dir / "streamed.bag"));
   EXPECT_EQ(bytes(dir / "stored.tum"), bytes(dir / "streamed.tum"));
+  fs::remove_all(dir);
+}
+
+/// Writes `c` stored and streamed into `dir`; returns the stored recording.
+Recording writeStoredAndStreamed(const SimConfig& c, const fs::path& dir) {
+  BagOptions o;
+  const Recording stored = simulate(c);
+  writeBag((dir / "stored.bag").string(), stored, o);
+  std::unique_ptr<BagWriter> writer;
+  Recording header;
+  RecordingStream stream;
+  stream.on_start = [&](const Recording& h) {
+    header = h;
+    writer = std::make_unique<BagWriter>((dir / "streamed.bag").string(), header, o);
+  };
+  stream.on_imu = [&](const GroundTruthPose&, const core::ImuSample* s) {
+    if (s) writer->addImu(header, *s);
+  };
+  stream.on_scan = [&](const core::Scan& scan, const ScanChannels& ch) {
+    writer->addStreamedScan(header, scan, ch);
+  };
+  stream.on_gps = [&](const GpsSample& fix) { writer->addGps(header, fix); };
+  const Recording rec = simulateStream(c, stream);
+  writer->finishStreamed(rec);
+  return stored;
+}
+
+TEST(BagWriter, GpsFixesAreNavSatFixInTimeOrder) {
+  const fs::path dir = tempDir("gps");
+  SimConfig c = shortConfig("velodyne_vlp16");
+  c.duration_s = 2.0;
+  c.gps.enable = true;
+  c.gps.rate_hz = 10.0;
+  c.gps.outages = {{0.5, 0.8}};
+  const Recording stored = writeStoredAndStreamed(c, dir);
+  EXPECT_EQ(bytes(dir / "stored.bag"), bytes(dir / "streamed.bag"));
+  ASSERT_EQ(stored.gps.size(), 21u - 4u);  // 0.0 .. 2.0 s at 10 Hz, 0.5 .. 0.8 s out
+  rosbag::Bag bag((dir / "stored.bag").string(), rosbag::bagmode::Read);
+  std::size_t k = 0;
+  double last_record_time = 0.0;
+  for (const rosbag::MessageInstance& m : rosbag::View(bag)) {
+    EXPECT_GE(m.getTime().toSec(), last_record_time - 0.2) << "record-time order";
+    if (m.getDataType() != "sensor_msgs/Imu") last_record_time = m.getTime().toSec();
+    const auto fix = m.instantiate<sensor_msgs::NavSatFix>();
+    if (!fix) continue;
+    ASSERT_LT(k, stored.gps.size());
+    const GpsSample& s = stored.gps[k++];
+    EXPECT_EQ(m.getTopic(), "/gps/fix");
+    EXPECT_EQ(fix->header.frame_id, "gps_link");
+    EXPECT_DOUBLE_EQ(fix->header.stamp.toSec(), s.t);
+    EXPECT_EQ(fix->status.status, sensor_msgs::NavSatStatus::STATUS_FIX);
+    EXPECT_EQ(fix->latitude, s.latitude_deg);
+    EXPECT_EQ(fix->altitude, s.altitude_m);
+    EXPECT_EQ(fix->position_covariance_type,
+              sensor_msgs::NavSatFix::COVARIANCE_TYPE_DIAGONAL_KNOWN);
+    EXPECT_DOUBLE_EQ(fix->position_covariance[0], 0.25);
+    EXPECT_DOUBLE_EQ(fix->position_covariance[8], 1.0);
+    EXPECT_EQ(fix->position_covariance[1], 0.0);
+  }
+  EXPECT_EQ(k, stored.gps.size());
   fs::remove_all(dir);
 }
 
@@ -175,7 +239,8 @@ TEST_P(EveryCloudLayout, DriverLayoutAndTimesMatchTheRecording) {
       EXPECT_EQ(cloud->height, 64u);
       EXPECT_EQ(cloud->width, 512u);
       const size_t cell = rec.channels[scans].ring[0] * 512 + rec.channels[scans].column[0];
-      EXPECT_NEAR(read<std::uint32_t>(*cloud, cell, "t") * 1e-9, scan.points[0].t - scan.stamp, 2e-9);
+      EXPECT_NEAR(read<std::uint32_t>(*cloud, cell, "t") * 1e-9, scan.points[0].t - scan.stamp,
+                  2e-9);
       EXPECT_EQ(read<float>(*cloud, cell, "x"), scan.points[0].p_lidar.x());
     } else {
       EXPECT_EQ(cloud->width, scan.points.size());
@@ -185,7 +250,8 @@ TEST_P(EveryCloudLayout, DriverLayoutAndTimesMatchTheRecording) {
       if (want.time_type == sensor_msgs::PointField::FLOAT32) {
         time = scan.stamp + read<float>(*cloud, i, want.time_field);
       } else {
-        time = read<double>(*cloud, i, want.time_field) * (GetParam() == "livox_mid360" ? 1e-9 : 1.0);
+        time =
+            read<double>(*cloud, i, want.time_field) * (GetParam() == "livox_mid360" ? 1e-9 : 1.0);
       }
       EXPECT_NEAR(time, scan.points[i].t, 1e-6);
     }
@@ -284,9 +350,10 @@ TEST(RecordingFiles, OdometryYamlLoadsWithTheParameterLoader) {
   EXPECT_EQ(pipeline.lidar.p_imu_lidar(), rec.p_imu_lidar);
   EXPECT_LT((pipeline.lidar.R_imu_lidar() - rec.q_imu_lidar.toRotationMatrix()).norm(), 1e-15);
   // meta.yaml is valid YAML for PyYAML (what rosparam and scripts use).
-  const std::string cmd = "/usr/bin/python3 -c \"import yaml,sys; m=yaml.safe_load(open(sys.argv[1]));"
-                          " assert m['imu']['accel_unit']=='g' and m['seed']==1, m\" " +
-                          (dir / "meta.yaml").string();
+  const std::string cmd =
+      "/usr/bin/python3 -c \"import yaml,sys; m=yaml.safe_load(open(sys.argv[1]));"
+      " assert m['imu']['accel_unit']=='g' and m['seed']==1, m\" " +
+      (dir / "meta.yaml").string();
   EXPECT_EQ(std::system(cmd.c_str()), 0);
   fs::remove_all(dir);
 }
