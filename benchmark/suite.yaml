@@ -90,3 +90,42 @@ long:
   simulate: {scene: warehouse, trajectory: legged, lidar: velodyne_vlp16, duration: 1800,
              seed: 1}
   config: spot_vlp16_vectornav
+
+# Loop closure (issue 8): the back-end off and on, on a loop long enough for the odometry to
+# drift (park: ~650 m road, sparse trees and posts away from the depot at the start; the loop
+# drives one lap and then the first ~130 m again) and on a path that never revisits a place
+# (no loop may be accepted). `scripts/benchmark --loop-section-only` runs only these and
+# rewrites only the "Loop closure" section of docs/BENCHMARK.md. `expect_loops`: the number of
+# accepted loops the run must show.
+loop_closure:
+  - name: park_loop_odometry
+    title: 180 s, 760 m park loop (one lap + 130 m again) at 4.3 m/s, VLP-16, back-end off
+    simulate: {scene: park, trajectory: long_loop, lidar: velodyne_vlp16, duration: 180,
+               seed: 2}
+    config: velodyne_vlp16
+    quick_duration: 90
+
+  - name: park_loop_backend
+    title: the same recording, back-end on (keyframes, loop closure, pose graph)
+    simulate: {scene: park, trajectory: long_loop, lidar: velodyne_vlp16, duration: 180,
+               seed: 2}
+    config: velodyne_vlp16
+    set: [backend/enable=true]
+    quick_duration: 90
+
+  - name: park_open_backend
+    title: 110 s, 0.7 of the park road (never revisits a place), back-end on
+    simulate: {scene: park, trajectory: long_open, lidar: velodyne_vlp16, duration: 110,
+               seed: 2}
+    config: velodyne_vlp16
+    set: [backend/enable=true]
+    expect_loops: 0
+    quick_duration: 60
+
+  - name: park_loop_backend_gps
+    title: the loop with 5 Hz GPS (0.5 m / 1.0 m noise, outage 60-100 s), back-end + GPS on
+    simulate: {scene: park, trajectory: long_loop, lidar: velodyne_vlp16, duration: 180,
+               seed: 2, gps: true, gps_noise: "0.5,1.0", gps_outage: "60:100"}
+    config: velodyne_vlp16
+    set: [backend/enable=true, backend/gps/enable=true]
+    quick_duration: 90

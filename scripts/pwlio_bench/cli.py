@@ -6,11 +6,11 @@ import shlex
 import sys
 import time
 
-from . import document, plots, report, runner
+from . import document, loops, plots, report, runner
 from .figures import run_figures
 from .limits import limits_text, long_text
 from .profile import flat_profile
-from .suite import SuiteError, load_suite, select_runs
+from .suite import SuiteError, load_suite, select_loop_runs, select_runs
 
 
 def parse_args(argv, root):
@@ -36,6 +36,9 @@ def parse_args(argv, root):
     p.add_argument("--long-section-only", action="store_true",
                    help="run only the long recording and rewrite only its parts of "
                    "BENCHMARK.md (section, runs-list line, recordings row, long_*.png)")
+    p.add_argument("--loop-section-only", action="store_true",
+                   help="run only the loop-closure runs (suite 'loop_closure:', the back-end "
+                   "off and on) and rewrite only the loop-closure section of BENCHMARK.md")
     return p.parse_args(argv)
 
 
@@ -72,7 +75,12 @@ def main(argv, root):
         suite = load_suite(args.suite)
         if args.long_section_only:
             args.only, args.long = suite["long"]["name"], True
-        runs = select_runs(suite, args.only, args.quick, args.long, args.long_duration)
+        loop_runs = select_loop_runs(suite, args.only, args.quick)
+        runs = [] if args.loop_section_only else select_runs(
+            suite, args.only, args.quick, args.long, args.long_duration,
+            extra_names={r["name"] for r in suite.get("loop_closure", [])})
+        if args.loop_section_only and not loop_runs:
+            raise SuiteError("no loop_closure runs selected")
     except SuiteError as e:
         print("error: {}".format(e), file=sys.stderr)
         return 2
@@ -88,9 +96,24 @@ def main(argv, root):
         f = results[-1][0]
         log("  ATE {} m, {:.3f} CPU-s/s, {:.1f}x real time (CPU)".format(
             report._n(f["ate_rmse_m"], "{:.4f}"), f["cpu_s_per_s"], f["rtf_cpu"]))
+    loop_figs = []
+    for run in loop_runs:
+        log("[{}] {}".format(run["name"], run.get("title", "")))
+        try:
+            run_one(root, args, run, recordings)
+        except (runner.RunError, OSError, KeyError) as e:
+            print("error: run {} failed: {}".format(run["name"], e), file=sys.stderr)
+            return 1
+        folder = dict(recordings)[run["name"]]["folder"]
+        loop_figs.append(loops.loop_figures(run, folder, os.path.join(args.output, run["name"])))
+        log("  " + json.dumps({k: loop_figs[-1].get(k) for k in ("odometry", "corrected")}))
+    loop_text = loops.section(loop_figs, loop_runs)
     main_results = [r for r in results if not r[0]["name"].startswith("long")]
     long_results = [r for r in results if r[0]["name"].startswith("long")]
-    print("\n" + report.text_table(results))
+    if results:
+        print("\n" + report.text_table(results))
+    if loop_figs:
+        print("\n" + loop_text)
     profile = None
     if args.profile:
         run = next((r for r in runs if r["name"] == args.profile), None)
@@ -106,6 +129,11 @@ def main(argv, root):
     if args.no_docs:
         return 0
     png_dir = os.path.join(args.docs, "benchmark")
+    if args.loop_section_only:
+        document.update_loop(os.path.join(args.docs, "BENCHMARK.md"), command, loop_text)
+        log("\nupdated the loop-closure section in {} ({:.0f} s)".format(
+            args.docs, time.monotonic() - start))
+        return 0
     if args.long_section_only:
         plots.all_plots(long_results, png_dir, "long_")
         document.update_long(os.path.join(args.docs, "BENCHMARK.md"), {
@@ -119,7 +147,7 @@ def main(argv, root):
     ctx = {"command": command, "results": main_results, "all_results": results,
            "runs": runs, "targets": suite["targets"], "recordings": recordings,
            "profile": profile, "plots": plot_sets,
-           "limits_text": limits_text(main_results, profile),
+           "limits_text": limits_text(main_results, profile), "loop_text": loop_text,
            "long_text": long_text(long_results, recordings)}
     path = os.path.join(args.docs, "BENCHMARK.md")
     document.write(path, ctx)

@@ -48,6 +48,9 @@ DEFINITIONS = """\
 """
 
 
+LOOP_HEADER = "## Loop closure: the back-end off and on"
+
+
 def machine():
     model = "unknown"
     try:
@@ -110,6 +113,7 @@ def write(path, ctx):
         report.saturation_section(ctx["results"]), "",
         "## What limits the speed now", "", ctx.get("limits_text", ""), "",
         profile_section(ctx.get("profile")), "",
+        LOOP_HEADER, "", ctx.get("loop_text", ""), "",
         "## Long run: does memory stay flat?", "", ctx.get("long_text", ""), "",
         "## Plots", "",
     ]
@@ -156,5 +160,24 @@ def update_long(path, ctx):
     row = next((r for r in rows if r.startswith("| {} |".format(long_run["name"]))), None)
     if row:
         text = _replace_line(text, "| {} |".format(long_run["name"]), row)
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(text)
+
+
+def update_loop(path, command, loop_text):
+    """Rewrites only the loop-closure section of an existing BENCHMARK.md (added before the
+    long-run section when missing), leaving every other figure as it was."""
+    with open(path, "r", encoding="utf-8") as f:
+        text = f.read()
+    stamp = "Updated by `{}` on {} UTC (load average {}).\n\n".format(
+        command, datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M"), machine()["load"])
+    body = LOOP_HEADER + "\n\n" + stamp + loop_text + "\n\n"
+    if LOOP_HEADER in text:
+        i = text.index(LOOP_HEADER)
+        j = text.index("\n## ", i + len(LOOP_HEADER)) + 1
+        text = text[:i] + body + text[j:]
+    else:
+        i = text.index("## Long run")
+        text = text[:i] + body + text[i:]
     with open(path, "w", encoding="utf-8") as f:
         f.write(text)

@@ -18,19 +18,23 @@ def load_suite(path):
         raise SuiteError("cannot read suite '{}': {}".format(path, e)) from e
     if not isinstance(suite, dict) or not isinstance(suite.get("runs"), list):
         raise SuiteError("suite '{}' needs a 'runs:' list".format(path))
-    for run in suite["runs"] + ([suite["long"]] if suite.get("long") else []):
+    for run in (suite["runs"] + ([suite["long"]] if suite.get("long") else []) +
+                suite.get("loop_closure", [])):
         for key in ("name", "simulate", "config"):
             if key not in run:
                 raise SuiteError("suite '{}': a run lacks '{}': {}".format(path, key, run))
     return suite
 
 
-def select_runs(suite, only=None, quick=False, long_run=False, long_duration=None):
-    """The runs to execute, with --quick durations applied and the long run appended."""
+def select_runs(suite, only=None, quick=False, long_run=False, long_duration=None,
+                extra_names=()):
+    """The runs to execute, with --quick durations applied and the long run appended.
+    `extra_names`: names --only may also give that other selections take (loop_closure)."""
     runs = [dict(r) for r in suite["runs"]]
     if only:
         names = set(only.split(","))
-        unknown = names - {r["name"] for r in runs} - {suite.get("long", {}).get("name")}
+        unknown = (names - {r["name"] for r in runs} - {suite.get("long", {}).get("name")} -
+                   set(extra_names))
         if unknown:
             raise SuiteError("unknown run(s) {}; the suite has: {}".format(
                 ", ".join(sorted(unknown)), ", ".join(r["name"] for r in runs)))
@@ -46,6 +50,18 @@ def select_runs(suite, only=None, quick=False, long_run=False, long_duration=Non
             duration = int(long_duration) if float(long_duration).is_integer() else long_duration
             r["simulate"] = dict(r["simulate"], duration=duration)
         runs.append(r)
+    return runs
+
+
+def select_loop_runs(suite, only=None, quick=False):
+    """The loop-closure runs (suite 'loop_closure:'): all of them, or those --only names."""
+    runs = [dict(r) for r in suite.get("loop_closure", [])]
+    if only:
+        names = set(only.split(","))
+        runs = [r for r in runs if r["name"] in names]
+    if quick:
+        for r in runs:
+            r["simulate"] = dict(r["simulate"], duration=r.get("quick_duration", 60))
     return runs
 
 
