@@ -57,7 +57,10 @@ class NodeBackendImpl final : public NodeBackend {
   ~NodeBackendImpl() override { shutdown(); }
 
   void add(const core::ProcessOutput& output) override {
-    backend_.add(output);  // resets itself on a core reset among the health events
+    backend_.add(output);  // restarts itself on a core reset among the health events
+    for (const core::HealthEvent& event : output.health_events) {
+      if (event.action == core::HealthAction::kReset) ++resets_;
+    }
     if (!output.odometry.empty()) last_odometry_t_ = output.odometry.back().t;
   }
   void reset() override {
@@ -222,7 +225,7 @@ void NodeBackendImpl::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat
   status.addf("last solve (ms)", "%.1f", s.last_solve_ms);
   status.add("scans without a pose (skipped)", s.scans_without_pose);
   status.add("correction map -> odom", describeCorrection(backend_.T_map_odom()));
-  status.add("back-end resets (node)", resets_.load());
+  status.add("back-end resets", resets_.load());
   if (!gps_on) {
     status.add("GPS", "off (backend/gps/enable: false)");
     return;

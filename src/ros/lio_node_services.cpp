@@ -108,7 +108,9 @@ bool LioNode::resetService(std_srvs::Trigger::Request& /*req*/, std_srvs::Trigge
 
 void LioNode::clearState(bool reset_core) {
   if (pipeline_ && reset_core) pipeline_->reset();
-  if (backend_) backend_->reset();  // a new odom frame
+  // A new odom frame. A core reset (reset_core false) reached the back-end with the output
+  // that reported it, and Backend::add() restarted it there with the poses after the reset.
+  if (backend_ && reset_core) backend_->reset();
   trajectory_ = newTrajectorySpool();
   path_.clear();
   last_odometry_published_t_ = -1.0;
