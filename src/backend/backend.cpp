@@ -100,8 +100,7 @@ void Backend::Impl::resolveWaitingGps() {
   while (!gps_waiting.empty() && gps_waiting.front().t <= odometry.newest()) {
     const GpsFix fix = gps_waiting.front();
     gps_waiting.pop_front();
-    const std::optional<detail::PoseSample> pose =
-        odometry.at(fix.t, config.gps.max_time_offset_s);
+    const std::optional<detail::PoseSample> pose = odometry.at(fix.t, config.gps.max_time_offset_s);
     if (!pose) {
       std::lock_guard<std::mutex> lock(state_mutex);
       ++stats.gps_fixes_rejected;

@@ -64,7 +64,7 @@ struct Backend::Impl {
   std::vector<LoopClosure> loops;
   std::vector<detail::TiedFix> gps_unaligned;  ///< tied fixes before T_map_enu exists
   double last_gps_optimize_t = -1e300;
-  bool gps_factors_pending = false;          ///< GPS factors added since the last optimise
+  bool gps_factors_pending = false;  ///< GPS factors added since the last optimise
   Eigen::Isometry3d T_map_odom = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_map_enu = Eigen::Isometry3d::Identity();
   BackendStats stats;

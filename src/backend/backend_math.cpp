@@ -35,8 +35,8 @@ Matrix6d odometryEdgeInformation(const Keyframe& from, const Keyframe& to,
   // The drift the filter does not see (map errors, correlated point noise), growing with the
   // distance travelled, and floors so that no edge is arbitrarily stiff.
   const double d = (from.T_odom_imu.inverse() * to.T_odom_imu).translation().norm();
-  const double var_rotation = std::pow(graph.odometry_min_rotation_sigma_rad, 2) +
-                              std::pow(rotation_drift_per_m * d, 2);
+  const double var_rotation =
+      std::pow(graph.odometry_min_rotation_sigma_rad, 2) + std::pow(rotation_drift_per_m * d, 2);
   const double var_translation = std::pow(graph.odometry_min_translation_sigma_m, 2) +
                                  std::pow(graph.odometry_drift_per_m * d, 2);
   covariance.topLeftCorner<3, 3>().diagonal().array() += var_rotation;

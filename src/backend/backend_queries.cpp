@@ -18,7 +18,8 @@ Eigen::Isometry3d Backend::correct(double t, const Eigen::Isometry3d& T_odom_imu
   // The keyframe at or before t (the first one for earlier times).
   auto after = std::upper_bound(kfs.begin(), kfs.end(), t,
                                 [](double v, const Keyframe& kf) { return v < kf.t; });
-  const std::size_t k = after == kfs.begin() ? 0 : static_cast<std::size_t>(after - kfs.begin()) - 1;
+  const std::size_t k =
+      after == kfs.begin() ? 0 : static_cast<std::size_t>(after - kfs.begin()) - 1;
   const Eigen::Isometry3d T_map_odom_k = impl_->T_map_imu[k] * kfs[k].T_odom_imu.inverse();
   return T_map_odom_k * T_odom_imu;
 }

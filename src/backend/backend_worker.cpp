@@ -56,9 +56,8 @@ void Backend::Impl::processKeyframe(Keyframe kf) {
     }
   }
   // GPS factors that waited for the rate limit go in with the next keyframe's optimisation.
-  optimise = optimise || (gps_factors_pending &&
-                          keyframes.back().t - last_gps_optimize_t >=
-                              config.gps.min_optimize_interval_s);
+  optimise = optimise || (gps_factors_pending && keyframes.back().t - last_gps_optimize_t >=
+                                                     config.gps.min_optimize_interval_s);
   if (optimise) {
     optimizeAndUpdate(keyframes.back().t);
   } else {

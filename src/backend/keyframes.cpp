@@ -101,8 +101,8 @@ std::optional<Keyframe> KeyframeSelector::consider(
   points_imu.reserve(points_odom.size());
   for (const Eigen::Vector3f& p : points_odom) points_imu.push_back(T_imu_odom * p);
   points_imu = voxelDownsamplePoints(points_imu, config_.voxel_m);
-  kf.points_imu = evenSubsetPoints(std::move(points_imu),
-                                   static_cast<std::size_t>(config_.max_points));
+  kf.points_imu =
+      evenSubsetPoints(std::move(points_imu), static_cast<std::size_t>(config_.max_points));
   kf.id = next_id_++;
   last_T_odom_imu_ = T_odom_imu;
   return kf;

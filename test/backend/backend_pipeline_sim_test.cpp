@@ -17,7 +17,7 @@ namespace {
 
 struct BackendRun {
   double ate_odometry_m = 0.0, ate_corrected_m = 0.0;
-  double gap_odometry_m = 0.0, gap_corrected_m = 0.0;  ///< |p(end) - p(start)|
+  double gap_odometry_m = 0.0, gap_corrected_m = 0.0;      ///< |p(end) - p(start)|
   double final_odometry_m = 0.0, final_corrected_m = 0.0;  ///< unaligned end-point errors
   BackendStats stats;
   std::vector<LoopClosure> loops;
@@ -108,8 +108,8 @@ std::pair<double, double> worstLoopError(const sim::Recording& rec, const Backen
   };
   double worst_m = 0.0, worst_rad = 0.0;
   for (const LoopClosure& l : r.loops) {
-    const Eigen::Isometry3d T_true = truthAt(r.keyframes[l.match_id].t).inverse() *
-                                     truthAt(r.keyframes[l.query_id].t);
+    const Eigen::Isometry3d T_true =
+        truthAt(r.keyframes[l.match_id].t).inverse() * truthAt(r.keyframes[l.query_id].t);
     const Eigen::Isometry3d E = T_true.inverse() * l.T_match_query;
     worst_m = std::max(worst_m, E.translation().norm());
     worst_rad = std::max(worst_rad, Eigen::AngleAxisd(E.linear()).angle());
@@ -119,17 +119,18 @@ std::pair<double, double> worstLoopError(const sim::Recording& rec, const Backen
 
 void printRun(const char* name, const BackendRun& r) {
   const BackendStats& s = r.stats;
-  std::printf("[figures] %s: %zu keyframes (%zu points, %.1f MB), %zu loops, %zu optimisations "
-              "(last %.1f ms); ATE odometry %.4f m -> corrected %.4f m; end-to-start gap %.4f -> "
-              "%.4f m; final error %.4f -> %.4f m\n",
-              name, s.keyframes, s.keyframe_points, s.keyframe_points * 12e-6, s.loops_accepted,
-              s.optimizations, s.last_solve_ms, r.ate_odometry_m, r.ate_corrected_m,
-              r.gap_odometry_m, r.gap_corrected_m, r.final_odometry_m, r.final_corrected_m);
-  std::printf("[figures] %s loop search: %zu queries, %zu radius + %zu Scan Context candidates, "
-              "%zu ICP runs, %zu rejected (fitness), %zu rejected (correction), %.0f ms total\n",
-              name, s.loop.queries, s.loop.candidates_radius, s.loop.candidates_scan_context,
-              s.loop.icp_runs, s.loop.rejected_fitness, s.loop.rejected_correction,
-              s.loop.total_detect_ms);
+  std::printf(
+      "[figures] %s: %zu keyframes (%zu points, %.1f MB), %zu loops, %zu optimisations "
+      "(last %.1f ms); ATE odometry %.4f m -> corrected %.4f m; end-to-start gap %.4f -> "
+      "%.4f m; final error %.4f -> %.4f m\n",
+      name, s.keyframes, s.keyframe_points, s.keyframe_points * 12e-6, s.loops_accepted,
+      s.optimizations, s.last_solve_ms, r.ate_odometry_m, r.ate_corrected_m, r.gap_odometry_m,
+      r.gap_corrected_m, r.final_odometry_m, r.final_corrected_m);
+  std::printf(
+      "[figures] %s loop search: %zu queries, %zu radius + %zu Scan Context candidates, "
+      "%zu ICP runs, %zu rejected (fitness), %zu rejected (correction), %.0f ms total\n",
+      name, s.loop.queries, s.loop.candidates_radius, s.loop.candidates_scan_context,
+      s.loop.icp_runs, s.loop.rejected_fitness, s.loop.rejected_correction, s.loop.total_detect_ms);
   for (const LoopClosure& l : r.loops) {
     std::printf("[figures]   loop %d -> %d (%s): rmse %.3f m, overlap %.2f\n", l.query_id,
                 l.match_id, l.source.c_str(), l.fitness_rmse_m, l.overlap);
@@ -189,8 +190,8 @@ TEST(BackendPipelineSim, RunThatNeverRevisitsHasNoLoop) {
   printRun("campus handheld 90 s", r);
   printRun("campus handheld 90 s, permissive search", runs[1]);
   const auto [loop_m, loop_rad] = worstLoopError(rec, runs[1]);
-  std::printf("[figures] permissive: worst loop error against the truth %.4f m, %.3f deg\n",
-              loop_m, loop_rad * 180 / M_PI);
+  std::printf("[figures] permissive: worst loop error against the truth %.4f m, %.3f deg\n", loop_m,
+              loop_rad * 180 / M_PI);
   EXPECT_GT(runs[1].stats.loop.icp_runs, 20u) << "the permissive search verifies candidates";
   EXPECT_LT(loop_m, 0.1);
   EXPECT_LT(loop_rad, 0.01);

@@ -55,9 +55,9 @@ struct GpsConfig {
 };
 
 struct BackendConfig {
-  bool enable = false;               ///< off by default: pure odometry
-  bool threaded = true;              ///< loop search + optimisation in a background thread
-  double global_map_voxel_m = 0.3;   ///< voxel of globalMap()
+  bool enable = false;              ///< off by default: pure odometry
+  bool threaded = true;             ///< loop search + optimisation in a background thread
+  double global_map_voxel_m = 0.3;  ///< voxel of globalMap()
   /// Odometry kept for the poses of scans and GPS fixes (s of data; older fixes are dropped).
   double odometry_buffer_s = 10.0;
   /// Rotation drift odometry edges allow per metre travelled (rad/m), added like
@@ -94,9 +94,9 @@ struct BackendStats {
   int last_solve_iterations = 0;
   bool last_solve_converged = false;
   double last_solve_final_cost = 0.0;
-  std::size_t keyframe_points = 0;   ///< points held by all keyframes (memory: 12 B each)
+  std::size_t keyframe_points = 0;     ///< points held by all keyframes (memory: 12 B each)
   std::size_t scans_without_pose = 0;  ///< scans skipped: no odometry around their t_last
-  bool gps_aligned = false;          ///< T_map_enu initialised
+  bool gps_aligned = false;            ///< T_map_enu initialised
   LoopDetectorStats loop;
 };
 

@@ -12,11 +12,11 @@
 namespace pointwise_lio::backend {
 
 struct KeyframeConfig {
-  double distance_m = 1.0;      ///< new keyframe after this much translation
-  double rotation_deg = 15.0;   ///< ... or this much rotation
-  double voxel_m = 0.4;         ///< downsampling of the stored points (0: off)
-  int max_points = 6000;        ///< stored points per keyframe at most, chosen evenly (0: all)
-  int min_points = 100;         ///< a scan with fewer points never becomes a keyframe
+  double distance_m = 1.0;     ///< new keyframe after this much translation
+  double rotation_deg = 15.0;  ///< ... or this much rotation
+  double voxel_m = 0.4;        ///< downsampling of the stored points (0: off)
+  int max_points = 6000;       ///< stored points per keyframe at most, chosen evenly (0: all)
+  int min_points = 100;        ///< a scan with fewer points never becomes a keyframe
 
   template <class V>
   void visit(V& v) {

@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "pointwise_lio/backend/backend.hpp"
 #include "pointwise_lio/core/pipeline.hpp"
 
 namespace pointwise_lio::backend::test {
@@ -24,7 +25,8 @@ inline void addFace(const Eigen::Vector3d& origin, const Eigen::Vector3d& u,
                     const Eigen::Vector3d& v, double step, std::vector<Face>& out) {
   const int nu = int(std::ceil(u.norm() / 10.0)), nv = int(std::ceil(v.norm() / 10.0));
   for (int i = 0; i < nu; ++i)
-    for (int j = 0; j < nv; ++j) out.push_back({origin + u * i / nu + v * j / nv, u / nu, v / nv, step});
+    for (int j = 0; j < nv; ++j)
+      out.push_back({origin + u * i / nu + v * j / nv, u / nu, v / nv, step});
 }
 
 /// Ground (z = 0), walls at +-half_size and boxes kept away from the ring [r_min, r_max].
@@ -79,17 +81,17 @@ inline std::vector<Eigen::Vector3d> sampleScene(const std::vector<Face>& faces,
 }
 
 struct SyntheticRun {
-  std::vector<double> t;                      ///< odometry times (50 Hz)
-  std::vector<Eigen::Isometry3d> T_true;      ///< world <- imu
-  std::vector<Eigen::Isometry3d> T_odom;      ///< odom <- imu, drifted
-  std::vector<core::ProcessOutput> outputs;   ///< one per scan
+  std::vector<double> t;                     ///< odometry times (50 Hz)
+  std::vector<Eigen::Isometry3d> T_true;     ///< world <- imu
+  std::vector<Eigen::Isometry3d> T_odom;     ///< odom <- imu, drifted
+  std::vector<core::ProcessOutput> outputs;  ///< one per scan
 };
 
 /// Circle of `radius_m` about the origin at `speed` m/s and 1 m height; the odometry's yaw
 /// drifts at `yaw_drift_deg_s`. straight = true: a straight line along +x from (-30, -20).
 inline SyntheticRun makeRun(const std::vector<Face>& scene, double duration_s,
-                            double yaw_drift_deg_s, bool straight = false,
-                            double radius_m = 15.0, double speed = 1.5) {
+                            double yaw_drift_deg_s, bool straight = false, double radius_m = 15.0,
+                            double speed = 1.5) {
   SyntheticRun run;
   const double dt = 0.02, t0 = 100.0, omega = straight ? 0.0 : speed / radius_m;
   const double drift = yaw_drift_deg_s * M_PI / 180.0;
@@ -145,6 +147,30 @@ inline SyntheticRun makeRun(const std::vector<Face>& scene, double duration_s,
 /// Index of the odometry sample at time t.
 inline std::size_t sampleAt(const SyntheticRun& run, double t) {
   return std::size_t(std::lround((t - run.t.front()) / 0.02));
+}
+
+/// The scene of the Backend tests (built once).
+/// Smaller keyframes and ICP submaps than the defaults keep the tests quick.
+inline BackendConfig testConfig(bool threaded) {
+  BackendConfig c;
+  c.enable = true;
+  c.threaded = threaded;
+  c.keyframe.max_points = 3000;
+  c.loop.submap_keyframes = 5;
+  return c;
+}
+
+/// Radius search only (the Scan Context candidates of the repetitive synthetic scene cost ICP
+/// runs without changing the answer).
+inline BackendConfig radiusOnly(bool threaded) {
+  BackendConfig c = testConfig(threaded);
+  c.loop.scan_context = false;
+  return c;
+}
+
+inline const std::vector<Face>& scene() {
+  static const std::vector<Face> s = makeScene(40.0, 11.0, 19.0);
+  return s;
 }
 
 }  // namespace pointwise_lio::backend::test

@@ -1,12 +1,13 @@
 // KeyframeSelector: distance / rotation thresholds, the points' frame, voxel thinning, the
 // point cap and the config checks.
+#include "pointwise_lio/backend/keyframes.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <set>
 #include <tuple>
 
-#include "pointwise_lio/backend/keyframes.hpp"
 #include "pointwise_lio/core/config.hpp"
 
 namespace pointwise_lio::backend {
@@ -112,9 +113,11 @@ TEST(KeyframeSelector, VoxelAndMaxPointsBoundTheStoredPoints) {
 }
 
 TEST(VoxelDownsamplePoints, KeepsThePointNearestEachVoxelCentre) {
-  const std::vector<Eigen::Vector3f> pts = {
-      {0.1f, 0.1f, 0.1f}, {0.45f, 0.55f, 0.5f}, {0.9f, 0.9f, 0.9f}, {1.2f, 0.2f, 0.2f},
-      {-0.5f, -0.5f, -0.5f}};
+  const std::vector<Eigen::Vector3f> pts = {{0.1f, 0.1f, 0.1f},
+                                            {0.45f, 0.55f, 0.5f},
+                                            {0.9f, 0.9f, 0.9f},
+                                            {1.2f, 0.2f, 0.2f},
+                                            {-0.5f, -0.5f, -0.5f}};
   const auto out = voxelDownsamplePoints(pts, 1.0);
   ASSERT_EQ(out.size(), 3u);
   EXPECT_TRUE(out[0].isApprox(pts[1]));  // nearest (0.5, 0.5, 0.5)
