@@ -1,11 +1,11 @@
-// OfflineRunner: bag -> adapters -> core::Pipeline -> trajectory.tum, map.pcd, stats.json.
+// OfflineRunner: bag -> adapters -> core::Pipeline -> trajectory.tum, map.pcd, stats.json (and
+// the back-end's files); the checks of the bag itself are in offline_runner_bag.cpp.
 #include "pointwise_lio/ros/offline_runner.hpp"
 
 #include <ros/serialization.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/Imu.h>
-#include <sensor_msgs/NavSatFix.h>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -28,38 +28,9 @@
 #include "pointwise_lio/ros/input_config.hpp"
 #include "pointwise_lio/ros/node_config.hpp"
 #include "pointwise_lio/ros/params.hpp"
-#include "runner_backend.hpp"
+#include "offline_runner_impl.hpp"
 
 namespace pointwise_lio::ros1 {
-
-struct OfflineRunner::Impl {
-  RunnerOptions options;
-  ParamTree tree;
-  core::PipelineConfig pipeline_config;
-  InputConfig input;
-  NodeConfig node;  // a node YAML's node/ keys; the runner uses imu_frame, lidar_frame, gps_topic
-  backend::BackendConfig backend;
-
-  // Run state.
-  RunnerStats stats;
-  std::unique_ptr<TumStreamWriter> tum;  // DIR/trajectory.tum, streamed while running
-  std::unique_ptr<RunnerBackend> backend_run;  // backend/enable: true
-  std::set<std::string> seen_warnings;
-  std::map<std::string, std::string> bag_topics;  // topic -> datatype
-
-  void note(const std::string& warning);
-  void noteClock(const ClockCheck& check);
-  void checkTopics(rosbag::Bag& bag);
-  void extrinsicFromBag(rosbag::Bag& bag);
-  void collect(const core::ProcessOutput& out);
-  void onImu(const rosbag::MessageInstance& m, ImuAdapter& imu, ClockChecker& clock,
-             core::Pipeline& pipeline);
-  void onCloud(const rosbag::MessageInstance& m, CloudAdapter& cloud, ClockChecker& clock,
-               core::Pipeline& pipeline);
-  void onGps(const rosbag::MessageInstance& m);
-  bool gpsOn() const { return backend.enable && backend.gps.enable; }
-  void finish(core::Pipeline& pipeline, double wall_s, double cpu_s);
-};
 
 namespace {
 
@@ -90,12 +61,6 @@ double percentile(std::vector<double> values, double q) {
   const std::size_t lo = static_cast<std::size_t>(std::floor(index));
   const std::size_t hi = std::min(values.size() - 1, lo + 1);
   return values[lo] + (index - lo) * (values[hi] - values[lo]);
-}
-
-std::string topicList(const std::map<std::string, std::string>& topics) {
-  std::string text;
-  for (const auto& [topic, type] : topics) text += "\n  " + topic + " [" + type + "]";
-  return text.empty() ? " (none)" : text;
 }
 
 }  // namespace
@@ -164,55 +129,6 @@ void OfflineRunner::Impl::noteClock(const ClockCheck& check) {
   }
 }
 
-void OfflineRunner::Impl::checkTopics(rosbag::Bag& bag) {
-  rosbag::View all(bag);
-  for (const rosbag::ConnectionInfo* c : all.getConnections()) bag_topics[c->topic] = c->datatype;
-  using TypeCheck = bool (*)(const std::string&);
-  auto require = [&](const std::string& param, const std::string& topic, TypeCheck ok,
-                     const char* expected) {
-    const auto it = bag_topics.find(topic);
-    if (it != bag_topics.end() && ok(it->second)) return;
-    std::string suggestion;
-    for (const auto& [name, type] : bag_topics) {
-      if (ok(type)) suggestion = " (e.g. --set " + param + "=" + name + ")";
-    }
-    const std::string what = it == bag_topics.end() ? "is not in the bag"
-                                                    : "carries " + it->second + ", not " + expected;
-    throw std::runtime_error(param + " '" + topic + "' " + what + "; set " + param + suggestion +
-                             ". Topics in " + options.bag_path + ":" + topicList(bag_topics));
-  };
-  require("imu_topic", input.imu_topic,
-          [](const std::string& type) { return type == "sensor_msgs/Imu"; }, "sensor_msgs/Imu");
-  require("lidar_topic", input.lidar_topic, &CloudAdapter::isSupportedDatatype,
-          "sensor_msgs/PointCloud2 or a Livox CustomMsg");
-  if (gpsOn()) {  // backend/gps/enable: the fixes must be there
-    require("node/gps_topic", node.gps_topic,
-            [](const std::string& type) { return type == "sensor_msgs/NavSatFix"; },
-            "sensor_msgs/NavSatFix");
-  }
-}
-
-// lidar/extrinsic_from_tf: T_imu_lidar = node/imu_frame <- node/lidar_frame from the bag's
-// /tf_static, as the node reads it from the live /tf_static.
-void OfflineRunner::Impl::extrinsicFromBag(rosbag::Bag& bag) {
-  tf2::BufferCore buffer;
-  const std::size_t transforms = loadStaticTf(bag, buffer);
-  const ExtrinsicLookup lookup = lookupExtrinsic(buffer, node.imu_frame, node.lidar_frame);
-  if (!lookup.ok) {
-    throw std::runtime_error(
-        "lidar/extrinsic_from_tf is set but " + options.bag_path + " (" +
-        std::to_string(transforms) + " transforms on /tf_static) has no " + node.imu_frame +
-        " <- " + node.lidar_frame + ": " + lookup.error +
-        "; set node/imu_frame and node/lidar_frame to its frames, or give lidar/extrinsic_* "
-        "with lidar/extrinsic_from_tf=false");
-  }
-  setExtrinsic(pipeline_config.lidar, lookup.T_imu_lidar);
-  if (!options.quiet) {
-    std::cerr << "T_imu_lidar from /tf_static " << node.imu_frame << " <- " << node.lidar_frame
-              << ": " << describeTransform(lookup.T_imu_lidar) << "\n";
-  }
-}
-
 void OfflineRunner::Impl::collect(const core::ProcessOutput& out) {
   if (backend_run) backend_run->add(out);
   for (const auto& odometry : out.odometry) tum->add(odometry);
@@ -267,20 +183,6 @@ void OfflineRunner::Impl::onCloud(const rosbag::MessageInstance& m, CloudAdapter
   ++stats.scans;
   stats.points += result.scan.points.size();
   pipeline.addScan(result.scan);
-}
-
-void OfflineRunner::Impl::onGps(const rosbag::MessageInstance& m) {
-  sensor_msgs::NavSatFix::ConstPtr msg;
-  try {
-    msg = m.instantiate<sensor_msgs::NavSatFix>();
-  } catch (const std::exception& e) {
-    note("cannot read a message on " + m.getTopic() + ": " + e.what());
-  }
-  if (!msg) return;
-  const double override_s =
-      input.time_source == "receive" ? m.getTime().toSec() : std::nan("");
-  const std::string error = backend_run->addGps(*msg, override_s);
-  if (!error.empty()) note("GPS fix on " + node.gps_topic + " refused: " + error);
 }
 
 void OfflineRunner::Impl::finish(core::Pipeline& pipeline, double wall_s, double cpu_s) {
