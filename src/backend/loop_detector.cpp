@@ -10,8 +10,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <string>
+#include <unordered_set>
 
+#include "loop_detector_structure.hpp"
 #include "pointwise_lio/core/param_check.hpp"
 
 namespace pointwise_lio::backend {
@@ -34,6 +37,24 @@ void appendTransformed(const std::vector<Eigen::Vector3f>& points, const Eigen::
                        std::vector<Eigen::Vector3f>& out) {
   const Eigen::Isometry3f Tf = T.cast<float>();
   for (const Eigen::Vector3f& p : points) out.push_back(Tf * p);
+}
+
+/// One point per voxel of edge `voxel` (the first one seen); voxel <= 0 keeps all.
+std::vector<Eigen::Vector3f> voxelThin(std::vector<Eigen::Vector3f> points, double voxel) {
+  if (voxel <= 0.0) return points;
+  const float inv = static_cast<float>(1.0 / voxel);
+  std::unordered_set<std::uint64_t> seen;
+  seen.reserve(points.size());
+  std::vector<Eigen::Vector3f> out;
+  for (const Eigen::Vector3f& p : points) {
+    const Eigen::Vector3f c = (p * inv).array().floor();
+    // 21 bits per axis: unique within +-1M voxels.
+    const auto key = [](float v) {
+      return static_cast<std::uint64_t>(static_cast<std::int64_t>(v) & 0x1FFFFF);
+    };
+    if (seen.insert(key(c.x()) | key(c.y()) << 21 | key(c.z()) << 42).second) out.push_back(p);
+  }
+  return out;
 }
 
 /// Index of the ring keys nearest to `key` among ids [0, count), at most `k`, nearest first.
@@ -61,10 +82,16 @@ void LoopConfig::validate() const {
                min_time_gap_s, "a value > 0 s");
   requireParam(submap_keyframes >= 0, "backend/loop/submap_keyframes", submap_keyframes,
                "an integer >= 0");
+  requireParam(std::isfinite(submap_voxel_m) && submap_voxel_m >= 0.0, "backend/loop/submap_voxel",
+               submap_voxel_m, "a value >= 0 m (0: all points)");
   requireParam(std::isfinite(max_fitness_rmse_m) && max_fitness_rmse_m > 0.0,
                "backend/loop/max_fitness", max_fitness_rmse_m, "a value > 0 m");
   requireParam(min_overlap > 0.0 && min_overlap <= 1.0, "backend/loop/min_overlap", min_overlap,
                "a fraction in (0, 1]");
+  requireParam(min_structure_overlap >= 0.0 && min_structure_overlap <= 1.0,
+               "backend/loop/min_structure_overlap", min_structure_overlap, "a fraction in [0, 1]");
+  requireParam(min_structure_points >= 0, "backend/loop/min_structure_points", min_structure_points,
+               "an integer >= 0");
   requireParam(std::isfinite(max_correction_m) && max_correction_m > 0.0,
                "backend/loop/max_correction", max_correction_m, "a value > 0 m");
   requireParam(std::isfinite(min_interval_s) && min_interval_s >= 0.0, "backend/loop/min_interval",
@@ -81,6 +108,7 @@ LoopDetector::LoopDetector(LoopConfig config) : config_(std::move(config)) { con
 
 void LoopDetector::reset() {
   descriptors_.clear();
+  structure_.clear();
   newest_id_ = -1;
   stats_ = LoopDetectorStats{};
   last_accepted_t_ = -1e300;
@@ -94,6 +122,8 @@ void LoopDetector::addKeyframe(const Keyframe& kf) {
   level.reserve(kf.points_imu.size());
   for (const Eigen::Vector3f& p : kf.points_imu) level.push_back(L * p);
   descriptors_[kf.id] = computeScanContext(level, config_.descriptor);
+  if (structure_.size() <= static_cast<std::size_t>(kf.id)) structure_.resize(kf.id + 1);
+  structure_[kf.id] = structureMask(level);
   newest_id_ = kf.id;
 }
 
@@ -201,12 +231,20 @@ std::optional<LoopClosure> LoopDetector::verify(const Candidate& candidate,
     if (keyframes[q].t - keyframes[j].t < config_.min_time_gap_s) continue;
     appendTransformed(keyframes[j].points_imu, T_match_map * T_map_imu[j], target);
   }
+  target = voxelThin(std::move(target), config_.submap_voxel_m);
   const IcpResult icp = alignPointToPlane(keyframes[q].points_imu, target,
                                           candidate.T_match_query_guess, config_.icp);
   ++stats_.icp_runs;
   if (!icp.converged || icp.fitness_rmse_m > config_.max_fitness_rmse_m ||
       icp.overlap < config_.min_overlap) {
     ++stats_.rejected_fitness;
+    return std::nullopt;
+  }
+  std::size_t structure_points = 0;
+  const double structure = structureOverlap(structure_[q], icp.inliers, &structure_points);
+  if (static_cast<int>(structure_points) < config_.min_structure_points ||
+      structure < config_.min_structure_overlap) {
+    ++stats_.rejected_structure;
     return std::nullopt;
   }
   const Eigen::Isometry3d T_estimate = T_match_map * T_map_imu[q];

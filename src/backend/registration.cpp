@@ -162,14 +162,16 @@ void evaluate(const std::vector<Eigen::Vector3f>& source, const PlaneMatcher& ma
   double squared_sum = 0.0;
   int inliers = 0;
   result->information.setZero();
-  for (const Eigen::Vector3f& pf : source) {
-    const Eigen::Vector3d p = pf.cast<double>();
+  result->inliers.assign(source.size(), false);
+  for (std::size_t i = 0; i < source.size(); ++i) {
+    const Eigen::Vector3d p = source[i].cast<double>();
     const Eigen::Vector3d q = result->T_target_source * p;
     if (!matcher.match(q, config.max_correspondence_m, scratch, &plane)) continue;
     const double r = plane.normal.dot(q - plane.centroid);
     if (std::abs(r) > config.inlier_distance_m) continue;
     const Vector6d J = residualJacobian(result->T_target_source, p, plane.normal);
     result->information.noalias() += J * J.transpose();
+    result->inliers[i] = true;
     squared_sum += r * r;
     ++inliers;
   }

@@ -21,8 +21,13 @@ struct LoopConfig {
   double min_time_gap_s = 30.0;     ///< a candidate is at least this much older
   bool scan_context = true;         ///< also search with the Scan Context descriptor
   int submap_keyframes = 10;        ///< target = candidate +- this many keyframes
+  double submap_voxel_m = 0.2;      ///< the ICP target keeps one point per voxel (0: all)
   double max_fitness_rmse_m = 0.1;  ///< verified loop: RMSE of inliers at most
   double min_overlap = 0.5;         ///< verified loop: inlier fraction at least
+  /// Verified loop: inlier fraction of the query's structure points (normal > 45 deg from
+  /// vertical: walls, trunks, poles) at least; the ground alone aligns anywhere.
+  double min_structure_overlap = 0.5;
+  int min_structure_points = 100;  ///< a query with fewer structure points is not verified
   /// A loop whose correction (ICP result against the current estimate) is larger than this is
   /// rejected unless it came from Scan Context with a drift this large plausible (m).
   double max_correction_m = 20.0;
@@ -39,8 +44,13 @@ struct LoopConfig {
     v("min_time_gap", min_time_gap_s, "s", "youngest candidate age");
     v("scan_context", scan_context, "", "also search with Scan Context");
     v("submap_keyframes", submap_keyframes, "", "keyframes on each side in the ICP target");
+    v("submap_voxel", submap_voxel_m, "m", "voxel size of the ICP target (0: all points)");
     v("max_fitness", max_fitness_rmse_m, "m", "largest inlier RMSE of an accepted loop");
     v("min_overlap", min_overlap, "", "smallest inlier fraction of an accepted loop");
+    v("min_structure_overlap", min_structure_overlap, "",
+      "smallest inlier fraction of the non-horizontal points of an accepted loop");
+    v("min_structure_points", min_structure_points, "",
+      "fewest non-horizontal points of a keyframe that can close a loop");
     v("max_correction", max_correction_m, "m", "largest correction a loop may make");
     v("min_interval", min_interval_s, "s", "shortest time between accepted loops");
     v("radius_candidates", radius_candidates, "", "nearest radius-search keyframes verified");
@@ -59,9 +69,10 @@ struct LoopDetectorStats {
   std::size_t accepted = 0;
   std::size_t rejected_fitness = 0;  ///< ICP did not converge, RMSE or overlap failed
   std::size_t rejected_correction = 0;
-  std::size_t skipped_interval = 0;  ///< queries within min_interval of the last accepted loop
-  double last_detect_ms = 0.0;       ///< wall time of the last detect() call
-  double total_detect_ms = 0.0;      ///< wall time of all detect() calls
+  std::size_t rejected_structure = 0;  ///< too few structure points or structure overlap
+  std::size_t skipped_interval = 0;    ///< queries within min_interval of the last accepted loop
+  double last_detect_ms = 0.0;         ///< wall time of the last detect() call
+  double total_detect_ms = 0.0;        ///< wall time of all detect() calls
 };
 
 class LoopDetector {
@@ -93,6 +104,7 @@ class LoopDetector {
                                         const std::vector<Eigen::Isometry3d>& T_map_imu);
 
   std::vector<ScanContextDescriptor> descriptors_;  ///< by keyframe id
+  std::vector<std::vector<bool>> structure_;        ///< by keyframe id: non-horizontal points
   int newest_id_ = -1;                              ///< the keyframe detect() looks at
   LoopDetectorStats stats_;
   double last_accepted_t_ = -1e300;

@@ -50,6 +50,8 @@ struct IcpResult {
   double overlap = 0.0;         ///< inliers / source points
   /// Information of T_target_source, [rotation (rad), translation (m)] in the source frame.
   Matrix6d information = Matrix6d::Zero();
+  /// Per source point: an inlier at the solution (same order as the source).
+  std::vector<bool> inliers;
 };
 
 /// Aligns `source` (in its own frame) to `target`, starting at `initial_T_target_source`.

@@ -37,16 +37,20 @@ inline std::vector<SceneBox> randomBoxes(unsigned seed, int count, double extent
   return boxes;
 }
 
-/// Surface points, world frame, about `spacing` apart: the ground (z = 0) within `extent` and
-/// the boxes' walls and roofs.
+/// Surface points, world frame, about `spacing` apart (the ground within `extent` and the roofs
+/// `ground_factor` x `spacing` apart) on the ground (z = 0) and the boxes' walls and roofs.
 inline std::vector<Eigen::Vector3f> sampleScene(const std::vector<SceneBox>& boxes, double extent,
-                                                double spacing, unsigned seed) {
+                                                double spacing, unsigned seed,
+                                                double ground_factor = 2.0) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> jitter(-0.5 * spacing, 0.5 * spacing);
+  std::uniform_real_distribution<double> ground_jitter(-0.5 * ground_factor * spacing,
+                                                       0.5 * ground_factor * spacing);
   std::vector<Eigen::Vector3f> out;
-  for (double x = -extent; x <= extent; x += 2.0 * spacing) {
-    for (double y = -extent; y <= extent; y += 2.0 * spacing) {
-      out.emplace_back(x + jitter(rng), y + jitter(rng), 0.0f);
+  const double ground_step = ground_factor * spacing;
+  for (double x = -extent; x <= extent; x += ground_step) {
+    for (double y = -extent; y <= extent; y += ground_step) {
+      out.emplace_back(x + ground_jitter(rng), y + ground_jitter(rng), 0.0f);
     }
   }
   for (const SceneBox& b : boxes) {
@@ -65,8 +69,8 @@ inline std::vector<Eigen::Vector3f> sampleScene(const std::vector<SceneBox>& box
         add({b.half.x(), v + jitter(rng) * 0.5}, z);
       }
     }
-    for (double u = -b.half.x(); u <= b.half.x(); u += 2.0 * spacing) {
-      for (double v = -b.half.y(); v <= b.half.y(); v += 2.0 * spacing) add({u, v}, b.height);
+    for (double u = -b.half.x(); u <= b.half.x(); u += ground_step) {
+      for (double v = -b.half.y(); v <= b.half.y(); v += ground_step) add({u, v}, b.height);
     }
   }
   return out;
