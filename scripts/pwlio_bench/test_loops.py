@@ -49,6 +49,15 @@ class LoopFiguresTest(unittest.TestCase):
         self.assertAlmostEqual(fig["odometry"]["end_drift_m"], 2.0, places=3)
         self.assertIsNone(fig.get("corrected"))
         self.assertLess(fig["odometry"]["ate_rmse_m"], 1.0)  # aligned: drift spread out
+        # The circle ends where it started: the revisit gap is the drift between the visits.
+        self.assertAlmostEqual(fig["odometry"]["revisit_m"], 2.0, places=2)
+
+    def test_revisit_ignores_a_rigid_rotation(self):
+        t, p, yaw = self.t, self.p, self.yaw
+        r = np.array([[1, 0, 0], [0, np.cos(0.02), -np.sin(0.02)], [0, np.sin(0.02),
+                                                                     np.cos(0.02)]])
+        self.assertLess(loops.revisit_error(p, (p - p[0]) @ r.T + p[0]), 1e-6)
+        self.assertIsNone(loops.revisit_error(p[:200], p[:200]))  # half a circle: no revisit
 
     def test_missing_corrected_trajectory_is_reported(self):
         run = {"name": "x", "set": ["backend/enable=true"], "expect_loops": 0}
