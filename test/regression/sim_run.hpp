@@ -168,12 +168,55 @@ struct LoopFigures {
   double return_time_s = 0.0;   ///< s after the first pose when the path is back at its start
   double return_error_m = 0.0;  ///< unaligned error then (the end-point error if it never is)
   double worst_error_m = 0.0;   ///< largest unaligned error
+  /// Loop-closure gap at the end: the last pose relative to the pose of the first pass nearest
+  /// to the same place (at least `away_m` of path earlier), estimate vs truth (m). A rigid
+  /// rotation of the whole estimate (e.g. a tilted world frame) does not change it; drift
+  /// between the two visits does. -1 when the path never comes back near its end point.
+  double revisit_error_m = -1.0;
+  double revisit_distance_m = 0.0;  ///< truth distance between the two poses compared
 };
 
 /// The return to the start: the first pose within `radius_m` of the first pose after the
 /// path has been more than `away_m` from it.
+inline void revisitError(const sim::Recording& rec, const std::vector<core::Odometry>& estimate,
+                         double away_m, LoopFigures& out) {
+  if (estimate.size() < 2) return;
+  const core::Odometry& last = estimate.back();
+  const Eigen::Vector3d g_last = groundTruthAt(rec.ground_truth, last.t).p_world_imu;
+  // The first pass: poses before the path had come `away_m` back towards the end.
+  double best = 1e300, path = 0.0;
+  std::size_t match = 0;
+  std::vector<double> path_at(estimate.size(), 0.0);
+  Eigen::Vector3d prev = groundTruthAt(rec.ground_truth, estimate.front().t).p_world_imu;
+  for (std::size_t i = 0; i < estimate.size(); ++i) {
+    const Eigen::Vector3d g = groundTruthAt(rec.ground_truth, estimate[i].t).p_world_imu;
+    path += (g - prev).norm();
+    prev = g;
+    path_at[i] = path;
+  }
+  for (std::size_t i = 0; i < estimate.size(); ++i) {
+    if (path - path_at[i] < 2.0 * away_m) break;
+    const double d =
+        (groundTruthAt(rec.ground_truth, estimate[i].t).p_world_imu - g_last).norm();
+    if (d < best) best = d, match = i;
+  }
+  if (best > 10.0) return;
+  const Eigen::Vector3d g_match = groundTruthAt(rec.ground_truth, estimate[match].t).p_world_imu;
+  // Truth displacement in the estimator's frame: the yaw of the first pose removed.
+  const Eigen::Matrix3d R0 =
+      groundTruthAt(rec.ground_truth, estimate.front().t).q_world_imu.toRotationMatrix();
+  const Eigen::Matrix3d Ryaw =
+      Eigen::AngleAxisd(-std::atan2(R0(1, 0), R0(0, 0)), Eigen::Vector3d::UnitZ())
+          .toRotationMatrix();
+  const Eigen::Vector3d d_est = last.p_world_imu - estimate[match].p_world_imu;
+  out.revisit_error_m = (d_est - Ryaw * (g_last - g_match)).norm();
+  out.revisit_distance_m = best;
+}
+
+/// `estimate` (optional): the trajectory, for the revisit error.
 inline LoopFigures loopFigures(const sim::Recording& rec,
                                const std::vector<std::pair<double, double>>& errors,
+                               const std::vector<core::Odometry>& estimate = {},
                                double radius_m = 1.0, double away_m = 50.0) {
   LoopFigures out;
   const auto& gt = rec.ground_truth;
@@ -190,6 +233,7 @@ inline LoopFigures loopFigures(const sim::Recording& rec,
     }
   }
   out.return_time_s = t_return - gt.front().t;
+  revisitError(rec, estimate, away_m, out);
   out.return_error_m = errors.back().second;
   for (const auto& [t, e] : errors) {
     out.worst_error_m = std::max(out.worst_error_m, e);
