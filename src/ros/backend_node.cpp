@@ -223,6 +223,8 @@ void NodeBackendImpl::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat
       std::to_string(s.loop.rejected_fitness) + " / " + std::to_string(s.loop.rejected_correction));
   status.add("optimisations", s.optimizations);
   status.addf("last solve (ms)", "%.1f", s.last_solve_ms);
+  status.add("last solve", std::to_string(s.last_solve_iterations) + " iterations, " +
+                               (s.last_solve_converged ? "converged" : "not converged"));
   status.add("scans without a pose (skipped)", s.scans_without_pose);
   status.add("correction map -> odom", describeCorrection(backend_.T_map_odom()));
   status.add("back-end resets", resets_.load());
