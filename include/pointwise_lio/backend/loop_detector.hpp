@@ -2,7 +2,9 @@
 // (corrected) keyframe positions, excluding the last min_time_gap seconds, and (b) Scan Context
 // over all older keyframes, which still finds a revisit when drift has moved the position far
 // away. Each candidate is verified by point-to-plane ICP of the keyframe against a submap of
-// the candidate's neighbours; fitness, overlap and the size of the correction decide.
+// the candidate's neighbours; fitness, overlap, the overlap of the query's structure points
+// (non-horizontal surfaces: the ground alone aligns with any other place's ground) and the
+// size of the correction decide.
 #pragma once
 
 #include <cstddef>

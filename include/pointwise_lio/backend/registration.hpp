@@ -1,7 +1,9 @@
 // Point-to-plane ICP for loop verification: aligns a source cloud to a target cloud (a few
 // keyframes around the loop candidate, in one frame). Gauss-Newton on SE(3) with planes fitted
 // to the k nearest target points; returns the fitness, the overlap and the information matrix
-// of the result (J^T J / sigma^2 of the final iteration) so that false loops can be rejected.
+// of the result (sum over the inliers at the solution of J^T J / sigma^2, J with respect to the
+// right perturbation T (+) [phi, rho] = (R Exp(phi), t + R rho), i.e. in the source frame) so that
+// false loops can be rejected.
 #pragma once
 
 #include <Eigen/Core>
