@@ -100,8 +100,24 @@ void LoopConfig::validate() const {
                "an integer >= 0");
   requireParam(max_verifications >= 1, "backend/loop/max_verifications", max_verifications,
                "an integer >= 1");
+  requireParam(std::isfinite(min_translation_sigma_m) && min_translation_sigma_m > 0.0,
+               "backend/loop/min_translation_sigma", min_translation_sigma_m, "a value > 0 m");
+  requireParam(std::isfinite(min_rotation_sigma_rad) && min_rotation_sigma_rad > 0.0,
+               "backend/loop/min_rotation_sigma", min_rotation_sigma_rad, "a value > 0 rad");
   descriptor.validate();
   icp.validate();
+}
+
+Matrix6d floorLoopInformation(const Matrix6d& information, double min_rotation_sigma_rad,
+                              double min_translation_sigma_m) {
+  Eigen::Matrix<double, 6, 1> s_inverse;
+  s_inverse << Eigen::Vector3d::Constant(1.0 / (min_rotation_sigma_rad * min_rotation_sigma_rad)),
+      Eigen::Vector3d::Constant(1.0 / (min_translation_sigma_m * min_translation_sigma_m));
+  const Matrix6d I = 0.5 * (information + information.transpose());
+  Matrix6d M = I;
+  M.diagonal() += s_inverse;
+  const Matrix6d floored = I - I * M.ldlt().solve(I);
+  return 0.5 * (floored + floored.transpose());
 }
 
 LoopDetector::LoopDetector(LoopConfig config) : config_(std::move(config)) { config_.validate(); }
@@ -151,7 +167,7 @@ std::optional<LoopClosure> LoopDetector::detectImpl(
   }
   std::vector<Candidate> candidates = radiusCandidates(keyframes, T_map_imu);
   stats_.candidates_radius += candidates.size();
-  if (config_.scan_context) {
+  if (config_.use_scan_context) {
     const std::vector<Candidate> sc = scanContextCandidates(keyframes);
     stats_.candidates_scan_context += sc.size();
     candidates.insert(candidates.end(), sc.begin(), sc.end());
@@ -257,7 +273,8 @@ std::optional<LoopClosure> LoopDetector::verify(const Candidate& candidate,
   loop.match_id = m;
   loop.query_id = q;
   loop.T_match_query = icp.T_target_source;
-  loop.information = icp.information;
+  loop.information = floorLoopInformation(icp.information, config_.min_rotation_sigma_rad,
+                                          config_.min_translation_sigma_m);
   loop.fitness_rmse_m = icp.fitness_rmse_m;
   loop.overlap = icp.overlap;
   loop.source = candidate.source;

@@ -21,7 +21,7 @@ struct LoopConfig {
   bool enable = true;
   double search_radius_m = 10.0;    ///< radius search around the keyframe's corrected position
   double min_time_gap_s = 30.0;     ///< a candidate is at least this much older
-  bool scan_context = true;         ///< also search with the Scan Context descriptor
+  bool use_scan_context = true;         ///< also search with the Scan Context descriptor
   int submap_keyframes = 10;        ///< target = candidate +- this many keyframes
   double submap_voxel_m = 0.2;      ///< the ICP target keeps one point per voxel (0: all)
   double max_fitness_rmse_m = 0.1;  ///< verified loop: RMSE of inliers at most
@@ -36,6 +36,10 @@ struct LoopConfig {
   double min_interval_s = 2.0;  ///< at most one accepted loop per this much time
   int radius_candidates = 3;    ///< nearest keyframes of the radius search verified
   int max_verifications = 4;    ///< ICP runs per query at most (radius first)
+  /// Floors of the loop edge's std, added to the ICP covariance: J^T J over thousands of points
+  /// claims sub-millimetre accuracy, while a submap bent by drift is off by centimetres.
+  double min_translation_sigma_m = 0.02;
+  double min_rotation_sigma_rad = 0.003;
   ScanContextConfig descriptor;
   IcpConfig icp;
 
@@ -44,7 +48,7 @@ struct LoopConfig {
     v("enable", enable, "", "detect loops");
     v("search_radius", search_radius_m, "m", "radius of the position search");
     v("min_time_gap", min_time_gap_s, "s", "youngest candidate age");
-    v("scan_context", scan_context, "", "also search with Scan Context");
+    v("use_scan_context", use_scan_context, "", "also search with Scan Context");
     v("submap_keyframes", submap_keyframes, "", "keyframes on each side in the ICP target");
     v("submap_voxel", submap_voxel_m, "m", "voxel size of the ICP target (0: all points)");
     v("max_fitness", max_fitness_rmse_m, "m", "largest inlier RMSE of an accepted loop");
@@ -57,6 +61,8 @@ struct LoopConfig {
     v("min_interval", min_interval_s, "s", "shortest time between accepted loops");
     v("radius_candidates", radius_candidates, "", "nearest radius-search keyframes verified");
     v("max_verifications", max_verifications, "", "ICP runs per keyframe at most");
+    v("min_translation_sigma", min_translation_sigma_m, "m", "floor of a loop edge's std");
+    v("min_rotation_sigma", min_rotation_sigma_rad, "rad", "floor of a loop edge's rotation std");
     v.section("scan_context", descriptor);
     v.section("icp", icp);
   }
@@ -76,6 +82,12 @@ struct LoopDetectorStats {
   double last_detect_ms = 0.0;         ///< wall time of the last detect() call
   double total_detect_ms = 0.0;        ///< wall time of all detect() calls
 };
+
+/// (I^-1 + S)^-1 for S = diag(rotation_sigma^2 x3, translation_sigma^2 x3), computed without
+/// inverting I (Woodbury: I - I (S^-1 + I)^-1 I), so that a degenerate ICP information (a
+/// corridor) stays degenerate along its weak axis.
+Matrix6d floorLoopInformation(const Matrix6d& information, double min_rotation_sigma_rad,
+                              double min_translation_sigma_m);
 
 class LoopDetector {
  public:

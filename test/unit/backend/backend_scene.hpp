@@ -164,7 +164,7 @@ inline BackendConfig testConfig(bool threaded) {
 /// runs without changing the answer).
 inline BackendConfig radiusOnly(bool threaded) {
   BackendConfig c = testConfig(threaded);
-  c.loop.scan_context = false;
+  c.loop.use_scan_context = false;
   return c;
 }
 

@@ -99,15 +99,10 @@ TEST(BackendParams, EveryParameterIsListedAndSettable) {
     EXPECT_TRUE(names.insert(entry.name).second) << "listed twice: " << entry.name;
     EXPECT_FALSE(entry.doc.empty()) << entry.name;
   }
-  // Known: loop_detector.hpp names both the bool `scan_context` and the descriptor section
-  // `scan_context/` (reported to its owner); only --set can give both. Any other is a failure.
-  const std::set<std::string> known = {"backend/loop/scan_context"};
   for (const std::string& name : names) {
     const auto next = names.upper_bound(name + "/");
     const bool is_prefix = next != names.end() && next->rfind(name + "/", 0) == 0;
-    if (known.count(name) == 0) {
-      EXPECT_FALSE(is_prefix) << name << " is a parameter and a section (" << *next << ")";
-    }
+    EXPECT_FALSE(is_prefix) << name << " is a parameter and a section (" << *next << ")";
   }
   for (const char* name : {"backend/enable", "backend/keyframe/distance", "backend/loop/enable",
                            "backend/graph/max_iterations", "backend/gps/default_sigma"}) {
