@@ -46,17 +46,7 @@ std::vector<BackendRun> runWithBackends(const sim::Recording& rec,
     for (auto& backend : backends) backend->add(out);
     odometry.insert(odometry.end(), out.odometry.begin(), out.odometry.end());
   };
-  std::size_t next_scan = 0;
-  for (const core::ImuSample& s : rec.imu) {
-    pipeline.addImu(s);
-    while (next_scan < rec.scans.size() && !rec.scans[next_scan].points.empty() &&
-           rec.scans[next_scan].points.back().t <= s.t) {
-      pipeline.addScan(rec.scans[next_scan++]);
-    }
-    take(pipeline.process());
-  }
-  while (next_scan < rec.scans.size()) pipeline.addScan(rec.scans[next_scan++]);
-  take(pipeline.flush());
+  regression::feedRecording(rec, pipeline, take);
   std::vector<BackendRun> runs;
   for (auto& backend : backends) runs.push_back(score(rec, odometry, *backend));
   return runs;

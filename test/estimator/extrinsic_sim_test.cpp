@@ -41,17 +41,7 @@ ExtrinsicScore runAndScore(const sim::Recording& rec, const core::PipelineConfig
       truth.push_back(groundTruthAt(rec.ground_truth, o.t).p_world_imu - g0.p_world_imu);
     }
   };
-  std::size_t next = 0;
-  for (const core::ImuSample& s : rec.imu) {
-    pipeline.addImu(s);
-    while (next < rec.scans.size() && !rec.scans[next].points.empty() &&
-           rec.scans[next].points.back().t <= s.t) {
-      pipeline.addScan(rec.scans[next++]);
-    }
-    collect(pipeline.process());
-  }
-  while (next < rec.scans.size()) pipeline.addScan(rec.scans[next++]);
-  collect(pipeline.flush());
+  feedRecording(rec, pipeline, collect);
   ExtrinsicScore score;
   score.run.ate_m = alignedRms(est, truth, &score.run.max_error_m);
   const Eigen::Isometry3d T = pipeline.T_imu_lidar();

@@ -106,6 +106,23 @@ inline void scoreTrajectory(const std::vector<sim::GroundTruthPose>& ground_trut
 
 /// `errors_out` (optional) receives (t, unaligned position error) per odometry.
 /// `scan_cpu_ms_out` (optional) receives each scan's cpu_ms.
+/// Feeds a recording to the pipeline in arrival order: each scan once the IMU covers its last
+/// point, then flush(); every ProcessOutput goes to `take`.
+template <class Take>
+void feedRecording(const sim::Recording& rec, core::Pipeline& pipeline, Take&& take) {
+  std::size_t next_scan = 0;
+  for (const core::ImuSample& s : rec.imu) {
+    pipeline.addImu(s);
+    while (next_scan < rec.scans.size() && !rec.scans[next_scan].points.empty() &&
+           rec.scans[next_scan].points.back().t <= s.t) {
+      pipeline.addScan(rec.scans[next_scan++]);
+    }
+    take(pipeline.process());
+  }
+  while (next_scan < rec.scans.size()) pipeline.addScan(rec.scans[next_scan++]);
+  take(pipeline.flush());
+}
+
 inline RunScore runPipeline(const sim::Recording& rec, const core::PipelineConfig& config,
                             std::vector<std::pair<double, double>>* errors_out = nullptr,
                             std::vector<double>* scan_cpu_ms_out = nullptr) {
@@ -122,17 +139,7 @@ inline RunScore runPipeline(const sim::Recording& rec, const core::PipelineConfi
       if (scan_cpu_ms_out) scan_cpu_ms_out->push_back(s.cpu_ms);
     }
   };
-  std::size_t next_scan = 0;
-  for (const core::ImuSample& s : rec.imu) {
-    pipeline.addImu(s);
-    while (next_scan < rec.scans.size() && !rec.scans[next_scan].points.empty() &&
-           rec.scans[next_scan].points.back().t <= s.t) {
-      pipeline.addScan(rec.scans[next_scan++]);
-    }
-    collect(pipeline.process());
-  }
-  while (next_scan < rec.scans.size()) pipeline.addScan(rec.scans[next_scan++]);
-  collect(pipeline.flush());
+  feedRecording(rec, pipeline, collect);
   score.cpu_s_total = score.cpu_ms_per_scan * 1e-3;
   score.cpu_ms_per_scan /= std::max<std::size_t>(1, score.scans);
   scoreTrajectory(rec.ground_truth, odometry, score, errors_out);
