@@ -16,7 +16,9 @@ if(PWLIO_SIM_SOURCES)
     PRIVATE ${GeographicLib_LIBRARIES})
   set_target_properties(pointwise_lio_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
   pwlio_target_warnings(pointwise_lio_sim)
-  pwlio_add_gtests_in(test/unit/sim test_sim LIBS pointwise_lio_sim)
+  # The GPS test checks the fixes with GeographicLib itself (a shared library under catkin does
+  # not pass on its private link dependencies).
+  pwlio_add_gtests_in(test/unit/sim test_sim LIBS pointwise_lio_sim ${GeographicLib_LIBRARIES})
 endif()
 
 if(NOT PWLIO_CORE_ONLY)
