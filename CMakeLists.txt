@@ -20,6 +20,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(OpenMP)
+# GeographicLib (the simulator's GPS fixes, the back-end's local ENU frame): Debian's
+# libgeographiclib-dev ships FindGeographicLib.cmake outside CMake's default module path.
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
 
 include(cmake/helpers.cmake)
 

@@ -2,9 +2,6 @@
 # GPS to ENU), its unit tests (test/unit/backend) and its tests on simulated runs
 # (test/backend, with the simulator).
 find_package(Ceres REQUIRED)
-# Debian's libgeographiclib-dev ships FindGeographicLib.cmake outside CMake's default path.
-list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
-find_package(GeographicLib REQUIRED)
 
 file(GLOB PWLIO_BACKEND_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/backend/*.cpp)
 if(PWLIO_BACKEND_SOURCES)

@@ -1,10 +1,7 @@
 # ROS-free simulator library (scenes, trajectories, IMU and LiDAR models), its unit tests and,
 # under catkin, the bag writer + `simulate` CLI and the tests that need ROS libraries.
 
-# GPS fixes are converted to WGS84 with GeographicLib (Debian libgeographiclib-dev ships its
-# FindGeographicLib.cmake outside CMake's default path; cmake/backend.cmake finds it too).
-list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
-find_package(GeographicLib REQUIRED)
+# GPS fixes are converted to WGS84 with GeographicLib (found in CMakeLists.txt).
 
 file(GLOB PWLIO_SIM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/sim/*.cpp)
 if(PWLIO_SIM_SOURCES)
