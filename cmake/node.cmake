@@ -49,10 +49,7 @@ if(CATKIN_ENABLE_TESTING)
     DEPENDS make_test_bag COMMENT "Writing the synthetic test recording with GPS")
   add_custom_target(pwlio_test_gps_bag DEPENDS ${PWLIO_TEST_GPS_BAG})
 
-  set(PWLIO_ROS_CHECKERS node_outputs bad_input shutdown_save)
-  if(PWLIO_ROS_HAVE_BACKEND)
-    list(APPEND PWLIO_ROS_CHECKERS node_backend)
-  endif()
+  set(PWLIO_ROS_CHECKERS node_outputs bad_input shutdown_save node_backend)
   foreach(checker ${PWLIO_ROS_CHECKERS})
     add_executable(test_${checker} EXCLUDE_FROM_ALL
       ${PROJECT_SOURCE_DIR}/test/ros/${checker}_check.cpp)
@@ -72,9 +69,7 @@ if(CATKIN_ENABLE_TESTING)
     DEPENDENCIES test_shutdown_save pwlio_test_bag lio_node)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/bad_input.test
     DEPENDENCIES test_bad_input lio_node)
-  if(PWLIO_ROS_HAVE_BACKEND)  # the back-end in the node (cmake/ros.cmake)
-    add_dependencies(tests pwlio_test_gps_bag)
-    add_rostest(${PROJECT_SOURCE_DIR}/test/ros/node_backend.test ARGS bag:=${PWLIO_TEST_GPS_BAG}
-      DEPENDENCIES test_node_backend pwlio_test_gps_bag lio_node)
-  endif()
+  add_dependencies(tests pwlio_test_gps_bag)
+  add_rostest(${PROJECT_SOURCE_DIR}/test/ros/node_backend.test ARGS bag:=${PWLIO_TEST_GPS_BAG}
+    DEPENDENCIES test_node_backend pwlio_test_gps_bag lio_node)
 endif()

@@ -9,31 +9,14 @@ else()
 endif()
 
 file(GLOB PWLIO_ROS_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/ros/*.cpp)
-# The back-end wiring (src/ros/backend_*.cpp) needs the back-end library with its Backend class
-# (src/backend/backend*.cpp) and LocalEnu (geodetic.cpp); without them src/ros/no_backend.cpp
-# refuses backend/enable: true instead.
-file(GLOB PWLIO_BACKEND_CLASS_SOURCES CONFIGURE_DEPENDS
-  ${PROJECT_SOURCE_DIR}/src/backend/backend*.cpp)
-if(TARGET pointwise_lio_backend AND PWLIO_BACKEND_CLASS_SOURCES AND
-   EXISTS ${PROJECT_SOURCE_DIR}/src/backend/geodetic.cpp)
-  set(PWLIO_ROS_HAVE_BACKEND ON)
-  list(FILTER PWLIO_ROS_SOURCES EXCLUDE REGEX "/src/ros/no_backend\\.cpp$")
-else()
-  set(PWLIO_ROS_HAVE_BACKEND OFF)
-  list(FILTER PWLIO_ROS_SOURCES EXCLUDE REGEX "/src/ros/backend_[^/]*\\.cpp$")
-endif()
 add_library(pointwise_lio_ros ${PWLIO_ROS_SOURCES})
 target_include_directories(pointwise_lio_ros PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_include_directories(pointwise_lio_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
-target_link_libraries(pointwise_lio_ros PUBLIC pointwise_lio_core ${catkin_LIBRARIES}
-  ${PWLIO_YAML_LIB})
+target_link_libraries(pointwise_lio_ros PUBLIC pointwise_lio_core pointwise_lio_backend
+  ${catkin_LIBRARIES} ${PWLIO_YAML_LIB})
 add_dependencies(pointwise_lio_ros ${catkin_EXPORTED_TARGETS}
   ${PROJECT_NAME}_generate_messages_cpp)
-if(PWLIO_ROS_HAVE_BACKEND)
-  target_link_libraries(pointwise_lio_ros PUBLIC pointwise_lio_backend)
-  target_compile_definitions(pointwise_lio_ros PUBLIC PWLIO_HAVE_BACKEND=1)
-endif()
 set_target_properties(pointwise_lio_ros PROPERTIES POSITION_INDEPENDENT_CODE ON)
 pwlio_target_warnings(pointwise_lio_ros)
 

@@ -1,4 +1,4 @@
-// backend/ parameters (built with the back-end library).
+// backend/ parameters.
 #include <cmath>
 #include <cstdio>
 
@@ -6,8 +6,6 @@
 #include "pointwise_lio/ros/params.hpp"
 
 namespace pointwise_lio::ros1 {
-
-bool backendAvailable() { return true; }
 
 void loadBackendConfig(ParamTree& tree, backend::BackendConfig& config) {
   loadParams(tree, config, "backend/");

@@ -1,8 +1,7 @@
 // The optional back-end (include/pointwise_lio/backend/backend.hpp: keyframes, loop closure,
 // pose graph, GPS) in the ROS layer: its `backend/` parameter section. The node's part is
-// node_backend.hpp, the offline runner's src/ros/runner_backend.hpp. Built from
-// src/ros/backend_*.cpp when the library pointwise_lio_backend exists (PWLIO_HAVE_BACKEND is
-// then defined); without it src/ros/no_backend.cpp refuses backend/enable: true.
+// node_backend.hpp, the offline runner's src/ros/runner_backend.hpp; all built from
+// src/ros/backend_*.cpp.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -13,9 +12,6 @@
 namespace pointwise_lio::ros1 {
 
 class ParamTree;
-
-/// False when this build has no back-end library (backend/enable: true is then an error).
-bool backendAvailable();
 
 /// Loads the `backend/` section (BackendConfig::visit) from `tree` and validates it; throws
 /// core::ConfigError naming the parameter (or ParamError for a type error). Unknown keys are

@@ -76,12 +76,7 @@ TEST(BackendParams, TypeErrorNamesTheParameter) {
   EXPECT_NE(error.find("backend/loop/search_radius"), std::string::npos) << error;
 }
 
-TEST(BackendParams, EnableNeedsTheLibraryAndValidValues) {
-  if (!backendAvailable()) {
-    const std::string error = errorOf([] { load("backend: {enable: true}\n"); });
-    EXPECT_NE(error.find("no back-end library"), std::string::npos) << error;
-    GTEST_SKIP() << "built without pointwise_lio_backend: only the refusal is checked";
-  }
+TEST(BackendParams, EnableLoadsAndValuesAreValidated) {
   EXPECT_TRUE(load("backend: {enable: true, gps: {enable: true}}\n").gps.enable);
   // validate() runs at load time: a bad value is an error naming it, whether enabled or not.
   const std::string error = errorOf([] { load("backend:\n  keyframe: {distance: -1.0}\n"); });

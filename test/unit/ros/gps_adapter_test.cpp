@@ -2,8 +2,6 @@
 // NO_FIX ignored, and every bad field refused with its name (the node logs it with the topic).
 #include <gtest/gtest.h>
 
-#ifdef PWLIO_HAVE_BACKEND
-
 #include <cmath>
 #include <functional>
 #include <vector>
@@ -142,11 +140,3 @@ TEST(GpsAdapter, ReceiveTimeReplacesTheStamp) {
 
 }  // namespace
 }  // namespace pointwise_lio::ros1
-
-#else
-
-TEST(GpsAdapter, NeedsTheBackendLibrary) {
-  GTEST_SKIP() << "built without pointwise_lio_backend (no src/backend): GPS adapter not built";
-}
-
-#endif

@@ -5,8 +5,6 @@
 // messages are read, converted and counted (NO_FIX ignored, a NaN latitude refused by name).
 #include <gtest/gtest.h>
 
-#ifdef PWLIO_HAVE_BACKEND
-
 #include <fstream>
 #include <sstream>
 
@@ -159,11 +157,3 @@ TEST(OfflineRunnerBackend, ReadsGpsFromTheBag) {
 
 }  // namespace
 }  // namespace pointwise_lio::ros1
-
-#else
-
-TEST(OfflineRunnerBackend, NeedsTheBackendLibrary) {
-  GTEST_SKIP() << "built without pointwise_lio_backend (no src/backend): back-end runs not built";
-}
-
-#endif
