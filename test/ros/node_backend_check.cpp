@@ -24,7 +24,6 @@ using pointwise_lio::test::waitFor;
 
 struct Received {
   std::mutex mutex;
-  std::vector<nav_msgs::Odometry> odometry;
   nav_msgs::Path path;
   std::size_t path_msgs = 0;
   std::size_t map_points = 0;
@@ -37,11 +36,7 @@ class NodeBackend : public ::testing::Test {
   void SetUp() override {
     pnh_.param<std::string>("ns", ns_, "/pointwise_lio");
     pnh_.param("bag_duration", bag_duration_, 8.0);
-    subs_.push_back(nh_.subscribe<nav_msgs::Odometry>(
-        ns_ + "/odometry", 5000, [this](const nav_msgs::Odometry::ConstPtr& msg) {
-          std::lock_guard<std::mutex> lock(rx_.mutex);
-          rx_.odometry.push_back(*msg);
-        }));
+    odometry_.subscribe(nh_, ns_ + "/odometry");
     subs_.push_back(nh_.subscribe<nav_msgs::Path>(ns_ + "/corrected_path", 2,
                                                   [this](const nav_msgs::Path::ConstPtr& msg) {
                                                     std::lock_guard<std::mutex> lock(rx_.mutex);
@@ -64,15 +59,11 @@ class NodeBackend : public ::testing::Test {
         }));
   }
 
-  double lastOdometryStamp() {
-    std::lock_guard<std::mutex> lock(rx_.mutex);
-    return rx_.odometry.empty() ? 0.0 : rx_.odometry.back().header.stamp.toSec();
-  }
-
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_{"~"};
   std::string ns_;
   double bag_duration_ = 8.0;
+  pointwise_lio::test::OdometryRecorder odometry_;
   Received rx_;
   std::vector<ros::Subscriber> subs_;
 };
@@ -82,9 +73,7 @@ TEST_F(NodeBackend, CorrectionPathGlobalMapAndSave) {
   tf2_ros::Buffer tf_buffer;
   tf2_ros::TransformListener tf_listener(tf_buffer);
   const double t_end = scene.t0 + bag_duration_ - 0.3;
-  ASSERT_TRUE(waitFor([&] { return lastOdometryStamp() >= t_end; }, 60.0 + 3 * bag_duration_))
-      << "odometry did not reach the end of the recording (last stamp " << lastOdometryStamp()
-      << ")";
+  ASSERT_TRUE(odometry_.waitUntilStamp(t_end, 60.0 + 3 * bag_duration_));
 
   // map -> odom from the back-end: finite, and without a loop or GPS (almost) the identity.
   geometry_msgs::TransformStamped T;
@@ -109,6 +98,7 @@ TEST_F(NodeBackend, CorrectionPathGlobalMapAndSave) {
       },
       10.0))
       << "fewer than 3 keyframe poses on " << ns_ << "/corrected_path";
+  const std::vector<nav_msgs::Odometry> odometry = odometry_.messages();
   {
     std::lock_guard<std::mutex> lock(rx_.mutex);
     EXPECT_EQ(rx_.path.header.frame_id, "map");
@@ -116,12 +106,12 @@ TEST_F(NodeBackend, CorrectionPathGlobalMapAndSave) {
                 rx_.path_msgs);
     for (const geometry_msgs::PoseStamped& pose : rx_.path.poses) {
       const double stamp = pose.header.stamp.toSec();
-      const auto nearest = std::min_element(rx_.odometry.begin(), rx_.odometry.end(),
+      const auto nearest = std::min_element(odometry.begin(), odometry.end(),
                                             [&](const auto& a, const auto& b) {
                                               return std::abs(a.header.stamp.toSec() - stamp) <
                                                      std::abs(b.header.stamp.toSec() - stamp);
                                             });
-      ASSERT_NE(nearest, rx_.odometry.end());
+      ASSERT_NE(nearest, odometry.end());
       if (std::abs(nearest->header.stamp.toSec() - stamp) > 0.02) continue;  // odometry capped
       const auto& a = pose.pose.position;
       const auto& b = nearest->pose.pose.position;

@@ -23,7 +23,6 @@ using pointwise_lio::test::waitFor;
 
 struct Received {
   std::mutex mutex;
-  std::vector<nav_msgs::Odometry> odometry;
   std::size_t map_msgs = 0;
   std::size_t map_points = 0;
   std::string map_frame;
@@ -37,11 +36,7 @@ class NodeOutputs : public ::testing::Test {
     pnh_.param<std::string>("ns", ns_, "/pointwise_lio");
     pnh_.param("imu_rate", imu_rate_, 200.0);
     pnh_.param("bag_duration", bag_duration_, 8.0);
-    odom_sub_ = nh_.subscribe<nav_msgs::Odometry>(
-        ns_ + "/odometry", 5000, [this](const nav_msgs::Odometry::ConstPtr& msg) {
-          std::lock_guard<std::mutex> lock(rx_.mutex);
-          rx_.odometry.push_back(*msg);
-        });
+    odometry_.subscribe(nh_, ns_ + "/odometry");
     map_sub_ = nh_.subscribe<sensor_msgs::PointCloud2>(
         ns_ + "/map", 2, [this](const sensor_msgs::PointCloud2::ConstPtr& msg) {
           std::lock_guard<std::mutex> lock(rx_.mutex);
@@ -57,18 +52,14 @@ class NodeOutputs : public ::testing::Test {
         });
   }
 
-  double lastOdometryStamp() {
-    std::lock_guard<std::mutex> lock(rx_.mutex);
-    return rx_.odometry.empty() ? 0.0 : rx_.odometry.back().header.stamp.toSec();
-  }
-
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_{"~"};
   std::string ns_;
   double imu_rate_ = 200.0;
   double bag_duration_ = 8.0;
+  pointwise_lio::test::OdometryRecorder odometry_;
   Received rx_;
-  ros::Subscriber odom_sub_, map_sub_, scan_sub_;
+  ros::Subscriber map_sub_, scan_sub_;
 };
 
 void checkTransform(tf2_ros::Buffer& buffer, const std::string& parent, const std::string& child,
@@ -90,16 +81,10 @@ TEST_F(NodeOutputs, OdometryTfMapAndServices) {
   tf2_ros::Buffer tf_buffer;
   tf2_ros::TransformListener tf_listener(tf_buffer);
   const double t_end = scene.t0 + bag_duration_ - 0.3;
-  ASSERT_TRUE(waitFor([&] { return lastOdometryStamp() >= t_end; }, 60.0 + 3 * bag_duration_))
-      << "odometry did not reach the end of the recording (last stamp " << lastOdometryStamp()
-      << ", wanted " << t_end << ")";
+  ASSERT_TRUE(odometry_.waitUntilStamp(t_end, 60.0 + 3 * bag_duration_));
 
   // Rate: every estimate after initialisation, at least the IMU rate.
-  std::vector<nav_msgs::Odometry> odometry;
-  {
-    std::lock_guard<std::mutex> lock(rx_.mutex);
-    odometry = rx_.odometry;
-  }
+  const std::vector<nav_msgs::Odometry> odometry = odometry_.messages();
   const double t_first = odometry.front().header.stamp.toSec();
   const double t_last = odometry.back().header.stamp.toSec();
   ASSERT_GT(t_last - t_first, 0.5 * bag_duration_) << "odometry started late: " << t_first;

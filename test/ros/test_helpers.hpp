@@ -1,14 +1,16 @@
-// Helpers of the rostest checkers: wall-clock waiting and readers for the files the services
-// write (PCD header + payload size, TUM lines).
+// Helpers of the rostest checkers: wall-clock waiting, the odometry recorder, and readers for
+// the files the services write (PCD header + payload size, TUM lines).
 #pragma once
 
 #include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -24,6 +26,47 @@ inline bool waitFor(const std::function<bool()>& done, double timeout_s) {
   }
   return done();
 }
+
+/// Keeps every nav_msgs/Odometry message of one topic; the callbacks come from the checker's
+/// AsyncSpinner, the test thread reads copies.
+class OdometryRecorder {
+ public:
+  void subscribe(ros::NodeHandle& nh, const std::string& topic) {
+    topic_ = topic;
+    sub_ = nh.subscribe<nav_msgs::Odometry>(topic, 5000,
+                                            [this](const nav_msgs::Odometry::ConstPtr& msg) {
+                                              std::lock_guard<std::mutex> lock(mutex_);
+                                              messages_.push_back(*msg);
+                                            });
+  }
+
+  /// Header stamp of the newest message (s), 0 before the first.
+  double lastStamp() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return messages_.empty() ? 0.0 : messages_.back().header.stamp.toSec();
+  }
+
+  std::vector<nav_msgs::Odometry> messages() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return messages_;
+  }
+
+  /// Waits (wall clock) until a message stamped at or after `t_end` arrived.
+  ::testing::AssertionResult waitUntilStamp(double t_end, double timeout_s) const {
+    if (waitFor([&] { return lastStamp() >= t_end; }, timeout_s)) {
+      return ::testing::AssertionSuccess();
+    }
+    return ::testing::AssertionFailure()
+           << "odometry on " << topic_ << " did not reach the end of the recording in "
+           << timeout_s << " s (last stamp " << lastStamp() << ", wanted " << t_end << ")";
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<nav_msgs::Odometry> messages_;
+  std::string topic_;
+  ros::Subscriber sub_;
+};
 
 struct PcdInfo {
   bool ok = false;
