@@ -49,7 +49,7 @@ if(CATKIN_ENABLE_TESTING)
     DEPENDS make_test_bag COMMENT "Writing the synthetic test recording with GPS")
   add_custom_target(pwlio_test_gps_bag DEPENDS ${PWLIO_TEST_GPS_BAG})
 
-  set(PWLIO_ROS_CHECKERS node_outputs bad_input shutdown_save node_backend)
+  set(PWLIO_ROS_CHECKERS node_outputs node_tf bad_input shutdown_save node_backend)
   foreach(checker ${PWLIO_ROS_CHECKERS})
     add_executable(test_${checker} EXCLUDE_FROM_ALL
       ${PROJECT_SOURCE_DIR}/test/ros/${checker}_check.cpp)
@@ -65,6 +65,8 @@ if(CATKIN_ENABLE_TESTING)
     DEPENDENCIES test_node_outputs pwlio_test_bag lio_node)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/nodelet.test ARGS bag:=${PWLIO_TEST_BAG}
     DEPENDENCIES test_node_outputs pwlio_test_bag pointwise_lio_nodelet)
+  add_rostest(${PROJECT_SOURCE_DIR}/test/ros/node_tf.test ARGS bag:=${PWLIO_TEST_BAG}
+    DEPENDENCIES test_node_tf pwlio_test_bag lio_node)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/shutdown_save.test ARGS bag:=${PWLIO_TEST_BAG}
     DEPENDENCIES test_shutdown_save pwlio_test_bag lio_node)
   add_rostest(${PROJECT_SOURCE_DIR}/test/ros/bad_input.test
