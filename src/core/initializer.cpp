@@ -64,6 +64,14 @@ Eigen::Vector3d meanForceInLastFrame(const std::vector<ImuSample>& window) {
   return sum / static_cast<double>(window.size());
 }
 
+// At rest f = R^T (-g_world) + ba and |g_world| is known, so |f| - |g| is the bias along the
+// specific force. (The horizontal bias is not separable from the tilt: it stays in R, i.e. in
+// the first map's frame.) Left in acc with ba = 0, it was a vertical acceleration of the filter
+// that made the static check see motion (docs/ESTIMATOR.md, accel bias at a static start).
+Eigen::Vector3d biasAlongGravity(const Eigen::Vector3d& f_imu, double gravity_m_s2) {
+  return (f_imu.norm() - gravity_m_s2) * f_imu.normalized();
+}
+
 }  // namespace
 
 bool detectAccelUnit(double mean_norm, double gravity_m_s2, std::string& unit, double& scale,
@@ -152,9 +160,11 @@ void Initializer::tryInitialize() {
   auto set = [&sigma](int block, double std_dev) { sigma.segment<3>(block).setConstant(std_dev); };
   const double n = static_cast<double>(window_.size());
   if (is_static) {
-    state_.R_world_imu = gravityAlignedRotation(s.accel_mean);
+    const Eigen::Vector3d f_imu = s.accel_mean * scale;
+    state_.R_world_imu = gravityAlignedRotation(f_imu);
     state_.bg = s.gyro_mean;
-    state_.acc_imu = s.accel_mean * scale;
+    state_.ba = biasAlongGravity(f_imu, imu_.gravity_m_s2);
+    state_.acc_imu = f_imu - state_.ba;  // at rest: R acc + g = 0
     set(idx::kRot, init_.static_rotation_std_rad);
     set(idx::kVel, init_.static_velocity_std_m_s);
     set(idx::kBg, s.gyro_std / std::sqrt(n) + kGyroBiasStdFloor);

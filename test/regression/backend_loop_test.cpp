@@ -77,12 +77,14 @@ void printRun(const char* name, const BackendRun& r) {
 TEST(RegressionBackendLoop, LoopClosureCutsTheDriftBetweenVisits) {
   const BackendRun r = runWithBackend(parkConfig("long_loop", 180.0));
   printRun("park long_loop 180 s", r);
-  // Measured (PWLIO_REGRESSION_SEED 1 / 2 / 3): odometry revisit 0.181 / 0.154 / 0.176 m,
-  // ATE 0.086 / 0.295 / 0.081 m, end 1.64 / 3.18 / 0.30 m; corrected revisit 0.003 /
-  // 0.010 / 0.006 m, ATE 0.027 / 0.205 / 0.014 m, end 1.61 / 2.38 / 0.24 m; 16 / 15 / 16 loops.
-  // The end-point error is mostly a tilt of the whole odom frame about the start
-  // (docs/SIMULATOR.md), which loop closure cannot observe: the revisit error (end pose
-  // against the first-pass pose at the same place) is what it must cut.
+  // Measured (PWLIO_REGRESSION_SEED 1 / 2 / 3): odometry revisit 0.166 / 0.266 / 0.169 m,
+  // ATE 0.077 / 0.139 / 0.078 m, end 0.22 / 0.70 / 0.29 m; corrected revisit 0.004 /
+  // 0.018 / 0.006 m, ATE 0.014 / 0.053 / 0.014 m, end 0.15 / 0.66 / 0.24 m; 16 / 16 / 16 loops
+  // (before the static start estimated the accel bias along gravity, docs/ESTIMATOR.md: odometry
+  // end 1.64 / 3.18 / 0.30 m, corrected 1.61 / 2.38 / 0.24 m). What is left of the end-point
+  // error is mostly a tilt of the whole odom frame about the start, which loop closure cannot
+  // observe: the revisit error (end pose against the first-pass pose at the same place) is what
+  // it must cut.
   ASSERT_GE(r.odometry.scans, 1790u);
   EXPECT_GT(r.odometry_loop.path_length_m, 700.0);
   ASSERT_GT(r.odometry_loop.revisit_error_m, 0.08)

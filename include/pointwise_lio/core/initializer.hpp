@@ -1,6 +1,7 @@
 // Filter initialisation from the first IMU samples: static (gyro bias = mean gyro, gravity
-// direction from the mean specific force, world frame gravity-aligned with yaw 0) or, when the
-// start is moving and that is allowed, from the window's mean with a wider initial covariance.
+// direction from the mean specific force f, accel bias along it = |f| - |g|, world frame
+// gravity-aligned with yaw 0) or, when the start is moving and that is allowed, from the
+// window's mean with a wider initial covariance.
 // Also decides the accelerometer unit (g or m/s^2) from the norm of the mean specific force.
 #pragma once
 

@@ -63,6 +63,33 @@ TEST(Initializer, StaticInitOnRealEurocImuMatchesGroundTruth) {
   EXPECT_LT(angle, M_PI / 180.0) << "gravity direction error " << angle * 180 / M_PI << " deg";
 }
 
+// At rest |f| = |g|, so the accel bias component along gravity is observed by the static window
+// (the horizontal one is not: it tilts the first map frame). The initial state must be at rest:
+// R acc + g = 0. With ba = 0 and acc = mean f the filter started with a vertical acceleration
+// of the bias (0.05 m/s^2 here): the simulated vehicle's static start then looked moving
+// (test/regression/vehicle_tilt_test.cpp).
+TEST(Initializer, StaticStartEstimatesTheAccelBiasAlongGravity) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  const Eigen::Matrix3d R_world_imu = so3::Exp(Eigen::Vector3d(0.1, -0.2, 0.7));
+  const Eigen::Vector3d ba_imu(0.03, -0.02, 0.05);
+  const Eigen::Vector3d f_true = R_world_imu.transpose() * Eigen::Vector3d(0.0, 0.0, 9.81);
+  ImuConfig imu_config;
+  imu_config.accel_unit = "m/s^2";
+  Initializer init(imu_config, InitConfig{});
+  for (int k = 0; k < 400 && !init.initialized(); ++k) {
+    const Eigen::Vector3d n(noise(rng), noise(rng), noise(rng));
+    init.addSample(sample(k * 0.005, Eigen::Vector3d::Zero(), f_true + ba_imu + n));
+  }
+  ASSERT_TRUE(init.initialized()) << init.status().message;
+  ASSERT_TRUE(init.status().static_start) << init.status().message;
+  const State& x = init.state();
+  const Eigen::Vector3d up_imu = f_true.normalized();
+  EXPECT_NEAR(x.ba.dot(up_imu), ba_imu.dot(up_imu), 5e-3) << "ba " << x.ba.transpose();
+  EXPECT_LT((x.ba - x.ba.dot(up_imu) * up_imu).norm(), 1e-3) << "horizontal: not observable";
+  EXPECT_LT((x.R_world_imu * x.acc_imu + x.gravity_world).norm(), 1e-9) << "at rest";
+}
+
 TEST(Initializer, DetectsAccelUnitOnRealXimuLog) {
   const std::string path = test::realDataDir() + "/imu/ximu/sensor_data.csv";
   const auto rows = test::readCsv(path);

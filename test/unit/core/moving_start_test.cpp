@@ -21,8 +21,8 @@ struct StartResult {
 };
 
 // Position relative to the first odometry, in its frame, against the same for the truth.
-StartResult runStart(const test::SyntheticConfig& sc, const PipelineConfig& pc) {
-  const std::vector<ImuSample> imu = test::makeImu(sc);
+StartResult runStart(const test::SyntheticConfig& sc, const PipelineConfig& pc,
+                     const std::vector<ImuSample>& imu) {
   const std::vector<Scan> scans = test::makeScans(sc);
   Pipeline pipeline(pc);
   std::vector<Odometry> odometry;
@@ -57,6 +57,10 @@ StartResult runStart(const test::SyntheticConfig& sc, const PipelineConfig& pc) 
     r.settled = std::max(r.settled, r.final_error);
   }
   return r;
+}
+
+StartResult runStart(const test::SyntheticConfig& sc, const PipelineConfig& pc) {
+  return runStart(sc, pc, test::makeImu(sc));
 }
 
 test::SyntheticConfig slowStart(unsigned seed) {
@@ -106,6 +110,28 @@ TEST(MovingStart, TrueStaticStartStaysStatic) {
   EXPECT_TRUE(r.status.static_start) << r.status.message;
   EXPECT_EQ(r.final_error, unchecked.final_error);  // confirmed static: nothing replayed
   EXPECT_LT(r.final_error, 0.05);
+}
+
+// A constant accelerometer bias at a true static start: |f| = |g| + the bias along gravity. Left
+// in the specific force (ba = 0), it was a vertical acceleration of the filter; on the simulated
+// vehicle the static check integrated it into a spurious velocity and redid the start as a
+// moving one, which tilted the world (docs/ESTIMATOR.md, accel bias at a static start). In this
+// room the check holds, but the error still showed: final 0.051 m before the bias along gravity
+// was estimated at initialisation, 0.030 m after (0.029 m without any bias).
+TEST(MovingStart, StaticStartWithAccelBiasIsAsAccurateAsWithout) {
+  test::SyntheticConfig sc;
+  sc.static_s = 1.0;
+  sc.duration_s = 4.0;
+  sc.gyro_noise = 0.005;
+  sc.accel_noise = 0.05;
+  const Eigen::Vector3d ba_imu(0.02, -0.01, 0.1);  // m/s^2 (3x the simulator's 0.03 std)
+  std::vector<ImuSample> imu = test::makeImu(sc);
+  for (ImuSample& s : imu) s.accel_imu += ba_imu;
+  const StartResult r = runStart(sc, testConfig(), imu);
+  std::printf("[figures] static start, accel bias %.2f %.2f %.2f: %s; final %.4f m\n", ba_imu.x(),
+              ba_imu.y(), ba_imu.z(), r.status.message.c_str(), r.final_error);
+  EXPECT_TRUE(r.status.static_start) << r.status.message;
+  EXPECT_LT(r.final_error, 0.04);
 }
 
 }  // namespace
