@@ -132,11 +132,11 @@ def section(figs, runs):
               "**ATE**: SE(3)-aligned RMSE as in the table above. **corrected**: the back-end's "
               "`trajectory_corrected.tum` (every odometry pose with the correction of its "
               "keyframe). **loops accepted**: `backend.loops` of stats.json.", "",
-              "On the park loop most of the end drift is a tilt of the whole odom frame about "
-              "the start (about a degree, built up while the vehicle accelerates; "
-              "docs/SIMULATOR.md): a rigid motion that loop closure cannot observe, so the "
-              "back-end's figure is the revisit error; GPS (its altitude) removes part of the "
-              "tilt.", ""]
+              "On the park loop what is left of the end drift is mostly a tilt of the whole "
+              "odom frame about the start (the horizontal accel bias at the static start, which "
+              "cannot be told from a tilt at rest; docs/SIMULATOR.md): a rigid motion that loop "
+              "closure cannot observe, so the back-end's figure is the revisit error; GPS (its "
+              "altitude) removes part of the tilt.", ""]
     by_name = {r["name"]: r for r in runs}
     for f in figs:
         r = by_name.get(f["name"], {})
