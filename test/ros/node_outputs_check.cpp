@@ -99,16 +99,8 @@ TEST_F(NodeOutputs, OdometryTfMapAndServices) {
   EXPECT_EQ(odometry.back().child_frame_id, "base_link");
 
   // Accuracy against the analytic ground truth (base_link = IMU frame in the test config).
-  double max_error = 0.0, sum_sq = 0.0;
-  for (const nav_msgs::Odometry& msg : odometry) {
-    const auto truth = pointwise_lio::test::groundTruth(scene, msg.header.stamp.toSec());
-    const Eigen::Vector3d p(msg.pose.pose.position.x, msg.pose.pose.position.y,
-                            msg.pose.pose.position.z);
-    const double error = (p - truth.p_world_imu).norm();
-    max_error = std::max(max_error, error);
-    sum_sq += error * error;
-  }
-  const double rms = std::sqrt(sum_sq / odometry.size());
+  const auto position = pointwise_lio::test::positionError(odometry, scene);
+  const double rms = position.rms_m, max_error = position.max_m;
   std::printf("odometry position error: rms %.3f m, max %.3f m\n", rms, max_error);
   // Offline (run_bag) on the same recording: rms 0.016 m, max 0.034 m; the margin covers
   // real-time playback on a loaded machine.

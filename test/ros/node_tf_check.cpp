@@ -113,16 +113,8 @@ TEST_F(NodeTf, WaitsForTheExtrinsicThenUsesIt) {
               t_first - scene.t0, odometry.back().header.stamp.toSec() - scene.t0);
   EXPECT_GT(t_first, t_tf - 0.5) << "odometry from data before the extrinsic was known";
 
-  double max_error = 0.0, sum_sq = 0.0;
-  for (const nav_msgs::Odometry& msg : odometry) {
-    const auto truth = pointwise_lio::test::groundTruth(scene, msg.header.stamp.toSec());
-    const Eigen::Vector3d p(msg.pose.pose.position.x, msg.pose.pose.position.y,
-                            msg.pose.pose.position.z);
-    const double error = (p - truth.p_world_imu).norm();
-    max_error = std::max(max_error, error);
-    sum_sq += error * error;
-  }
-  const double rms = std::sqrt(sum_sq / odometry.size());
+  const auto position = pointwise_lio::test::positionError(odometry, scene);
+  const double rms = position.rms_m, max_error = position.max_m;
   std::printf("odometry position error with the extrinsic from TF: rms %.3f m, max %.3f m\n", rms,
               max_error);
   // The same bounds as node.test, where the extrinsic comes from the parameters.

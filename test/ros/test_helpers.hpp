@@ -6,6 +6,7 @@
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -14,6 +15,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "synthetic_scene.hpp"
 
 namespace pointwise_lio::test {
 
@@ -67,6 +70,29 @@ class OdometryRecorder {
   std::string topic_;
   ros::Subscriber sub_;
 };
+
+struct PositionError {
+  double rms_m = 0.0;
+  double max_m = 0.0;
+};
+
+/// Position error of odometry messages against the synthetic scene's analytic ground truth
+/// (base_link = IMU frame in the test config).
+inline PositionError positionError(const std::vector<nav_msgs::Odometry>& odometry,
+                                   const SceneSettings& scene) {
+  PositionError e;
+  double sum_sq = 0.0;
+  for (const nav_msgs::Odometry& msg : odometry) {
+    const Pose truth = groundTruth(scene, msg.header.stamp.toSec());
+    const Eigen::Vector3d p(msg.pose.pose.position.x, msg.pose.pose.position.y,
+                            msg.pose.pose.position.z);
+    const double error = (p - truth.p_world_imu).norm();
+    e.max_m = std::max(e.max_m, error);
+    sum_sq += error * error;
+  }
+  if (!odometry.empty()) e.rms_m = std::sqrt(sum_sq / odometry.size());
+  return e;
+}
 
 struct PcdInfo {
   bool ok = false;
