@@ -2,26 +2,16 @@
 // eigenvector of the smallest eigenvalue) is at least 45 deg from vertical.
 #include "loop_detector_structure.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <cmath>
 
 #include "pointwise_lio/core/ikd_tree.hpp"
+#include "pointwise_lio/core/lidar_update.hpp"
 
 namespace pointwise_lio::backend {
 namespace {
 
 bool isStructure(const std::vector<core::Neighbor>& neighbors, double max_abs_up) {
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& nb : neighbors) mean += nb.point.cast<double>();
-  mean /= static_cast<double>(neighbors.size());
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  for (const auto& nb : neighbors) {
-    const Eigen::Vector3d d = nb.point.cast<double>() - mean;
-    covariance += d * d.transpose();
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-  eig.computeDirect(covariance);
-  return std::abs(eig.eigenvectors().col(0).z()) < max_abs_up;
+  return std::abs(core::neighborSpread(neighbors).eigenvectors.col(0).z()) < max_abs_up;
 }
 
 }  // namespace

@@ -20,10 +20,10 @@
 // the right perturbation of T_match_query as well).
 #include "pointwise_lio/backend/registration.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <cmath>
 
 #include "pointwise_lio/core/ikd_tree.hpp"
+#include "pointwise_lio/core/lidar_update.hpp"
 #include "pointwise_lio/core/param_check.hpp"
 
 namespace pointwise_lio::backend {
@@ -65,22 +65,14 @@ class PlaneMatcher {
 
  private:
   bool fitPlane(const std::vector<core::Neighbor>& neighbors, Plane* plane) const {
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& nb : neighbors) mean += nb.point.cast<double>();
-    mean /= static_cast<double>(neighbors.size());
-    Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-    for (const auto& nb : neighbors) {
-      const Eigen::Vector3d d = nb.point.cast<double>() - mean;
-      covariance += d * d.transpose();
-    }
-    covariance /= static_cast<double>(neighbors.size());
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-    eig.computeDirect(covariance);  // eigenvalues ascending
+    const core::NeighborSpread spread = core::neighborSpread(neighbors);
+    const Eigen::Vector3d& mean = spread.centroid;
+    const double variance_1 = spread.eigenvalues(1) / static_cast<double>(neighbors.size());
     const double thickness = config_.max_plane_thickness_m;
-    if (std::sqrt(std::max(0.0, eig.eigenvalues()(1))) < kMinSpreadOverThickness * thickness) {
+    if (std::sqrt(std::max(0.0, variance_1)) < kMinSpreadOverThickness * thickness) {
       return false;
     }
-    plane->normal = eig.eigenvectors().col(0);
+    plane->normal = spread.eigenvectors.col(0);
     plane->centroid = mean;
     for (const auto& nb : neighbors) {
       if (std::abs(plane->normal.dot(nb.point.cast<double>() - mean)) > thickness) return false;

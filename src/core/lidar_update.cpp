@@ -7,27 +7,35 @@
 
 namespace pointwise_lio::core {
 
-bool fitPlane(const std::vector<Neighbor>& neighbors, std::size_t min_points, double threshold_m,
-              Plane& plane) {
-  const std::size_t n = neighbors.size();
-  if (n < min_points || n < 3) return false;
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const Neighbor& nb : neighbors) centroid += nb.point.cast<double>();
-  centroid /= static_cast<double>(n);
+NeighborSpread neighborSpread(const std::vector<Neighbor>& neighbors) {
+  NeighborSpread spread;
+  for (const Neighbor& nb : neighbors) spread.centroid += nb.point.cast<double>();
+  spread.centroid /= static_cast<double>(neighbors.size());
   Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
   for (const Neighbor& nb : neighbors) {
-    const Eigen::Vector3d q = nb.point.cast<double>() - centroid;
+    const Eigen::Vector3d q = nb.point.cast<double>() - spread.centroid;
     scatter.noalias() += q * q.transpose();
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
   eig.computeDirect(scatter);
-  const Eigen::Vector3d lambda = eig.eigenvalues();  // ascending
+  spread.eigenvalues = eig.eigenvalues();
+  spread.eigenvectors = eig.eigenvectors();
+  return spread;
+}
+
+bool fitPlane(const std::vector<Neighbor>& neighbors, std::size_t min_points, double threshold_m,
+              Plane& plane) {
+  const std::size_t n = neighbors.size();
+  if (n < min_points || n < 3) return false;
+  const NeighborSpread spread = neighborSpread(neighbors);
+  const Eigen::Vector3d& centroid = spread.centroid;
+  const Eigen::Vector3d& lambda = spread.eigenvalues;  // ascending
   // Nearly collinear neighbours (one scan ring) leave the normal's roll about the line
   // undetermined: the spread along the second axis must be well above both the spread off the
   // plane and the planarity threshold.
   const double second_axis_std = std::sqrt(std::max(0.0, lambda[1]) / static_cast<double>(n));
   if (!(second_axis_std > 0.5 * threshold_m) || !(lambda[1] > 9.0 * lambda[0])) return false;
-  plane.normal = eig.eigenvectors().col(0).normalized();
+  plane.normal = spread.eigenvectors.col(0).normalized();
   plane.d = -plane.normal.dot(centroid);
   plane.rms = std::sqrt(std::max(0.0, lambda[0]) / static_cast<double>(n));
   for (const Neighbor& nb : neighbors) {

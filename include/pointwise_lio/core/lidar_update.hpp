@@ -17,6 +17,17 @@ struct Plane {
   double rms = 0.0;  ///< rms distance of the neighbours to the plane (m)
 };
 
+/// Centroid of the neighbours and the eigen-decomposition of their scatter matrix
+/// sum (q - centroid)(q - centroid)^T: eigenvalues ascending (divide by the count for the
+/// covariance), eigenvectors the matching columns. Needs at least one neighbour. Shared by
+/// fitPlane() and the back-end's ICP plane fit and structure test.
+struct NeighborSpread {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Eigen::Vector3d eigenvalues = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d eigenvectors = Eigen::Matrix3d::Identity();
+};
+NeighborSpread neighborSpread(const std::vector<Neighbor>& neighbors);
+
 /// Least-squares plane of the neighbours (centroid + smallest principal axis). Fails (returns
 /// false) with fewer than `min_points`, when any neighbour is farther than `threshold_m` from
 /// the plane, or when the neighbours are (nearly) collinear (second-axis std <= threshold / 2).
