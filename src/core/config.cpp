@@ -38,6 +38,8 @@ void ImuConfig::validate() const {
   requireNonNegative("imu/accel_bias_walk", accel_bias_walk);
   require(gravity_m_s2 > 9.7 && gravity_m_s2 < 9.9, "imu/gravity", gravity_m_s2,
           "a value in (9.7, 9.9) m/s^2");
+  require(noise_window_s >= 0.5 && noise_window_s <= 600.0, "imu/noise_window", noise_window_s,
+          "a value in [0.5, 600] s");
 }
 
 void LidarConfig::validate() const {
@@ -108,8 +110,10 @@ void MapConfig::validate() const {
 void InitConfig::validate() const {
   require(static_duration_s >= 0.05 && static_duration_s <= 10.0, "init/static_duration",
           static_duration_s, "a value in [0.05, 10] s");
-  requirePositive("init/max_static_gyro_std", max_static_gyro_std);
-  requirePositive("init/max_static_accel_std", max_static_accel_std);
+  requireNonNegative("init/max_static_rotation", max_static_rotation_rad);
+  requireNonNegative("init/max_static_velocity_change", max_static_velocity_change_m_s);
+  require(static_noise_sigmas >= 1.0 && static_noise_sigmas <= 10.0, "init/static_noise_sigmas",
+          static_noise_sigmas, "a value in [1, 10]");
   require(min_samples >= 2 && min_samples <= 10000, "init/min_samples", min_samples,
           "an integer in [2, 10000]");
   require(accel_unit_tolerance > 0.05 && accel_unit_tolerance <= 0.5, "init/accel_unit_tolerance",
@@ -130,6 +134,9 @@ void InitConfig::validate() const {
   require(bootstrap_max_scans >= 1 && bootstrap_max_scans <= 1000, "init/bootstrap_max_scans",
           bootstrap_max_scans, "an integer in [1, 1000]");
   requirePositive("init/static_max_velocity", static_max_velocity_m_s);
+  require(static_check_span_s > 0.0 && static_check_span_s <= bootstrap_max_span_s,
+          "init/static_check_span", static_check_span_s,
+          "a value in (0, init/bootstrap_max_span] s");
 }
 
 void PipelineConfig::validate() const {

@@ -38,21 +38,21 @@ void PointwiseEkf::updateExtrinsicBlock(const StateVector& gain, const Extrinsic
 ImuUpdateResult PointwiseEkf::updateImu(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel,
                                         const ImuMeasurementModel& model) {
   ImuUpdateResult result;
-  const double gyro_var = model.gyro_noise * model.gyro_noise;
-  const double accel_var = model.accel_noise * model.accel_noise;
+  const Eigen::Vector3d gyro_var = model.gyro_noise.cwiseAbs2();
+  const Eigen::Vector3d accel_var = model.accel_noise.cwiseAbs2();
   for (int axis = 0; axis < 3; ++axis) {
     if (model.gyro_limit > 0.0 && std::abs(gyro[axis]) >= model.gyro_limit) {
       ++result.gyro_saturated;  // clipped: the reading says nothing beyond "at least the limit"
     } else {
       const double r = gyro[axis] - x_.omega_imu[axis] - x_.bg[axis];
-      updateTwoEntry(idx::kOmega + axis, idx::kBg + axis, r, gyro_var);
+      updateTwoEntry(idx::kOmega + axis, idx::kBg + axis, r, gyro_var[axis]);
       ++result.gyro_used;
     }
     if (model.accel_limit > 0.0 && std::abs(accel[axis]) >= model.accel_limit) {
       ++result.accel_saturated;
     } else {
       const double r = accel[axis] - x_.acc_imu[axis] - x_.ba[axis];
-      updateTwoEntry(idx::kAcc + axis, idx::kBa + axis, r, accel_var);
+      updateTwoEntry(idx::kAcc + axis, idx::kBa + axis, r, accel_var[axis]);
       ++result.accel_used;
     }
   }

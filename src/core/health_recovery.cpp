@@ -210,9 +210,23 @@ void Pipeline::Impl::updateImuRate(double t) {
 void Pipeline::Impl::emitOdometry(ProcessOutput& out) {
   Odometry o = odometry(filter_time);
   if (!finite(o)) return;  // never reached after stateHealthy(); the last line of defence
+  if (bootstrap.recording) {
+    bootstrap.withheld.push_back(std::move(o));  // the start may still be replayed
+    return;
+  }
+  releaseWithheld(out);
   latest = o;
   has_odometry = true;
   out.odometry.push_back(std::move(o));
+}
+
+void Pipeline::Impl::releaseWithheld(ProcessOutput& out) {
+  if (bootstrap.recording || bootstrap.withheld.empty()) return;
+  latest = bootstrap.withheld.back();
+  has_odometry = true;
+  std::move(bootstrap.withheld.begin(), bootstrap.withheld.end(),
+            std::back_inserter(out.odometry));
+  std::vector<Odometry>().swap(bootstrap.withheld);
 }
 
 
@@ -243,9 +257,9 @@ ProcessOutput Pipeline::Impl::runWithRecovery(std::unique_ptr<Impl>& impl, bool 
       continue;
     }
     if (!impl->bootstrap.replay_requested) break;
-    // The replay's outputs repeat times already reported and are dropped; totals are kept.
+    // Health totals are kept; the replay's own events repeat and are dropped.
     const HealthReport health = impl->health;
-    while (impl->bootstrap.replay_requested) impl = replayed(*impl, flushing);
+    while (impl->bootstrap.replay_requested) impl = replayed(*impl, flushing, out);
     impl->health = health;
     impl->events.clear();
     if (!impl->reset_requested) break;

@@ -1,6 +1,7 @@
 #include "pointwise_lio/core/initializer.hpp"
 
 #include "pointwise_lio/core/so3.hpp"
+#include "pointwise_lio/core/stationarity.hpp"
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -21,9 +22,7 @@ constexpr double kMovingAccStd = 2.0;       ///< m/s^2
 
 struct WindowStats {
   Eigen::Vector3d gyro_mean = Eigen::Vector3d::Zero();
-  Eigen::Vector3d accel_mean = Eigen::Vector3d::Zero();
-  double gyro_std = 0.0;   ///< rms over axes of the per-axis std
-  double accel_std = 0.0;  ///< same, raw accel unit
+  Eigen::Vector3d accel_mean = Eigen::Vector3d::Zero();  ///< raw accel unit
 };
 
 WindowStats windowStats(const std::vector<ImuSample>& window) {
@@ -33,20 +32,22 @@ WindowStats windowStats(const std::vector<ImuSample>& window) {
     s.gyro_mean += m.gyro_imu / n;
     s.accel_mean += m.accel_imu / n;
   }
-  for (const ImuSample& m : window) {
-    s.gyro_std += (m.gyro_imu - s.gyro_mean).squaredNorm() / n;
-    s.accel_std += (m.accel_imu - s.accel_mean).squaredNorm() / n;
-  }
-  s.gyro_std = std::sqrt(s.gyro_std / 3.0);
-  s.accel_std = std::sqrt(s.accel_std / 3.0);
   return s;
 }
+
+double rms(const Eigen::Vector3d& v) { return std::sqrt(v.squaredNorm() / 3.0); }
 
 std::string fmt(double value) {
   std::ostringstream o;
   o.precision(4);
   o << value;
   return o.str();
+}
+
+std::string describe(const MotionCheck& m) {
+  return "rotation " + fmt(m.rotation_rad) + " of " + fmt(m.rotation_bound_rad) +
+         " rad, velocity change " + fmt(m.velocity_m_s) + " of " + fmt(m.velocity_bound_m_s) +
+         " m/s";
 }
 
 // Mean specific force expressed in the frame of the last sample: each reading is rotated by
@@ -147,11 +148,19 @@ void Initializer::tryInitialize() {
     return fail("mean specific force " + fmt(f_norm) + " m/s^2 with imu/accel_unit=" + unit +
                 " is far from gravity " + fmt(imu_.gravity_m_s2) + ": wrong unit?");
   }
-  const bool is_static = !force_moving_ && s.gyro_std <= init_.max_static_gyro_std &&
-                         s.accel_std * scale <= init_.max_static_accel_std;
+  ImuNoise prior;
+  prior.gyro.setConstant(imu_.gyro_noise_rad_s);
+  prior.accel.setConstant(imu_.accel_noise_m_s2);
+  noise_ = core::windowNoise(window_, scale, prior);
+  StationarityConfig still;
+  still.max_rotation_rad = init_.max_static_rotation_rad;
+  still.max_velocity_m_s = init_.max_static_velocity_change_m_s;
+  still.noise_sigmas = init_.static_noise_sigmas;
+  const MotionCheck motion = checkMotion(window_, scale, noise_, still);
+  const bool is_static = !force_moving_ && motion.still();
   if (!is_static && !init_.allow_moving_start) {
-    return fail("start is not static (gyro std " + fmt(s.gyro_std) + " rad/s, accel std " +
-                fmt(s.accel_std * scale) + " m/s^2) and init/allow_moving_start is false");
+    return fail("start is not static (" + describe(motion) +
+                ") and init/allow_moving_start is false");
   }
   const ImuSample& last = window_.back();
   state_ = State{};
@@ -167,7 +176,7 @@ void Initializer::tryInitialize() {
     state_.acc_imu = f_imu - state_.ba;  // at rest: R acc + g = 0
     set(idx::kRot, init_.static_rotation_std_rad);
     set(idx::kVel, init_.static_velocity_std_m_s);
-    set(idx::kBg, s.gyro_std / std::sqrt(n) + kGyroBiasStdFloor);
+    set(idx::kBg, rms(noise_.gyro) / std::sqrt(n) + kGyroBiasStdFloor);
   } else {
     // Moving start: the rotation-compensated mean specific force still points roughly up.
     state_.R_world_imu = gravityAlignedRotation(meanForceInLastFrame(window_));
@@ -189,8 +198,9 @@ void Initializer::tryInitialize() {
   status_.accel_scale = scale;
   status_.accel_unit = unit;
   const char* kind = is_static ? "static" : (force_moving_ ? "moving (map-detected)" : "moving");
-  status_.message = std::string(kind) + " start, accel unit " + unit + ", gyro std " +
-                    fmt(s.gyro_std) + " rad/s over " + fmt(n) + " samples";
+  status_.message = std::string(kind) + " start, accel unit " + unit + ", " + describe(motion) +
+                    " over " + fmt(n) + " samples; noise per sample: gyro " +
+                    fmt(rms(noise_.gyro)) + " rad/s, accel " + fmt(rms(noise_.accel)) + " m/s^2";
   window_.clear();
 }
 

@@ -20,14 +20,32 @@ double threadCpuMs() {
   return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
+namespace {
+ImuNoise configuredNoise(const ImuConfig& c) {
+  ImuNoise n;
+  n.gyro.setConstant(c.gyro_noise_rad_s);
+  n.accel.setConstant(c.accel_noise_m_s2);
+  return n;
+}
+ImuNoiseEstimatorConfig noiseEstimatorConfig(const ImuConfig& c) {
+  ImuNoiseEstimatorConfig e;
+  e.window_s = c.noise_window_s;
+  return e;
+}
+}  // namespace
+
 Pipeline::Impl::Impl(const PipelineConfig& cfg)
-    : config(cfg), initializer(cfg.imu, cfg.init), map(cfg.map.tree), monitor(cfg.health) {
+    : config(cfg),
+      noise_estimator(noiseEstimatorConfig(cfg.imu), configuredNoise(cfg.imu)),
+      initializer(cfg.imu, cfg.init),
+      map(cfg.map.tree),
+      monitor(cfg.health) {
   noise.omega = cfg.filter.omega_process_noise;
   noise.acc = cfg.filter.acc_process_noise;
   noise.bg_walk = cfg.imu.gyro_bias_walk;
   noise.ba_walk = cfg.imu.accel_bias_walk;
-  imu_model.gyro_noise = cfg.imu.gyro_noise_rad_s;
-  imu_model.accel_noise = cfg.imu.accel_noise_m_s2;
+  imu_model.gyro_noise = configuredNoise(cfg.imu).gyro;
+  imu_model.accel_noise = configuredNoise(cfg.imu).accel;
   const bool check = cfg.imu.saturation_check;
   imu_model.gyro_limit = (check && cfg.imu.gyro_range_rad_s > 0.0)
                              ? cfg.imu.saturation_margin * cfg.imu.gyro_range_rad_s
@@ -89,6 +107,7 @@ ProcessOutput Pipeline::Impl::run(double horizon_time, bool flushing) {
   scans.erase(
       std::remove_if(scans.begin(), scans.end(), [](const PendingScan& s) { return s.done(); }),
       scans.end());
+  releaseWithheld(out);
   out.health_events.swap(events);
   return out;
 }
@@ -201,6 +220,13 @@ Odometry Pipeline::latestOdometry() const { return impl_->latest; }
 std::vector<Eigen::Vector3f> Pipeline::mapPoints() const { return impl_->map.points(); }
 std::size_t Pipeline::mapSize() const { return impl_->map.size(); }
 const PipelineConfig& Pipeline::config() const { return impl_->config; }
+
+ImuNoise Pipeline::imuNoise() const {
+  ImuNoise n;
+  n.gyro = impl_->imu_model.gyro_noise;
+  n.accel = impl_->imu_model.accel_noise;
+  return n;
+}
 
 Eigen::Isometry3d Pipeline::T_imu_lidar() const {
   const Extrinsic& e = extrinsicInUse(impl_->filter, impl_->extrinsic);

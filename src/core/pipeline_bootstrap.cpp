@@ -1,9 +1,11 @@
 // Moving-start bootstrap of the Pipeline: initial velocity from the first map match, then a
 // replay of all inputs since the start with the corrected velocity (docs/ESTIMATOR.md).
 #include <algorithm>
+#include <iterator>
 #include <limits>
 
 #include "pipeline_impl.hpp"
+#include "pointwise_lio/core/stationarity.hpp"
 
 namespace pointwise_lio::core {
 namespace {
@@ -26,6 +28,11 @@ void Pipeline::Impl::startFilter() {
   }
   filter_time = initializer.time();
   bootstrap.start_time = filter_time;
+  if (config.imu.estimate_noise) {
+    noise_estimator.seed(initializer.windowNoise());
+    imu_model.gyro_noise = noise_estimator.noise().gyro;
+    imu_model.accel_noise = noise_estimator.noise().accel;
+  }
   // A static-looking start is checked against the first map matches too (a constant velocity
   // is invisible to the IMU), unless it could not become a moving start anyway.
   const bool can_move = config.init.allow_moving_start && config.init.bootstrap_max_replays > 0;
@@ -62,6 +69,29 @@ void Pipeline::Impl::followImuOnly(const ImuSample& sample, const Eigen::Vector3
   bootstrap.imu_only.propagate(std::max(0.0, sample.t - bootstrap.imu_only_time), noise);
   bootstrap.imu_only_time = std::max(bootstrap.imu_only_time, sample.t);
   bootstrap.imu_only.updateImu(sample.gyro_imu, accel, imu_model);
+  watchStaticStart(sample);
+}
+
+void Pipeline::Impl::watchStaticStart(const ImuSample& sample) {
+  if (!initializer.status().static_start || !bootstrap.recording) return;
+  if (sample.t - bootstrap.start_time > config.init.static_check_span_s) return stopRecording();
+  // The last static_duration of raw samples, as the initialiser judged rest.
+  const double from = sample.t - config.init.static_duration_s;
+  const auto first = std::find_if(bootstrap.imu.begin(), bootstrap.imu.end(),
+                                  [from](const ImuSample& s) { return s.t >= from; });
+  const std::vector<ImuSample> recent(first, bootstrap.imu.end());
+  StationarityConfig still;
+  still.max_rotation_rad = config.init.max_static_rotation_rad;
+  still.max_velocity_m_s = config.init.max_static_velocity_change_m_s;
+  still.noise_sigmas = config.init.static_noise_sigmas;
+  ImuNoise noise;
+  noise.gyro = imu_model.gyro_noise;
+  noise.accel = imu_model.accel_noise;
+  const double scale = initializer.status().accel_scale;
+  if (!checkMotion(recent, scale, noise, still).still()) {
+    bootstrap.motion_seen = true;  // stood at the start, now moves: the start was static
+    stopRecording();
+  }
 }
 
 // After a scan mostly matched against the first map, the map-based position differs from the
@@ -69,8 +99,11 @@ void Pipeline::Impl::followImuOnly(const ImuSample& sample, const Eigen::Vector3
 // (the first map is warped by dv * t, so the match only sees the jump between scans).
 // A static start is confirmed when |dv| <= init/static_max_velocity; otherwise the sensor was
 // moving at a (near) constant velocity, and the start is redone as a moving start with v0 = dv.
+// A moving start iterates v0 += dv; when a correction grows instead of shrinking (or the
+// replays run out), the best guess so far is replayed once more and kept.
 void Pipeline::Impl::checkBootstrap(const ScanReport& r) {
   if (!bootstrap.recording || r.points_fused <= r.points_mapped_only) return;
+  if (bootstrap.final_replay) return stopRecording();
   const double duration = r.t_last - r.t_first;
   if (!(duration > 0.0)) return;
   bootstrap.imu_only.propagate(std::max(0.0, filter_time - bootstrap.imu_only_time), noise);
@@ -78,28 +111,49 @@ void Pipeline::Impl::checkBootstrap(const ScanReport& r) {
   const Eigen::Vector3d dv =
       (filter.state().p_world_imu - bootstrap.imu_only.state().p_world_imu) / duration;
   const InitConfig& c = config.init;
-  const double limit = initializer.status().static_start ? c.static_max_velocity_m_s
-                                                         : c.bootstrap_converged_velocity_m_s;
-  if (dv.norm() <= limit || bootstrap.iterations >= c.bootstrap_max_replays) {
-    return stopRecording();
+  const bool static_start = initializer.status().static_start;
+  const double limit = static_start ? c.static_max_velocity_m_s : c.bootstrap_converged_velocity_m_s;
+  if (dv.norm() <= limit) return stopRecording();
+  if (static_start) {
+    initializer.forceMovingStart();
+    return requestReplay(bootstrap.v0_world + dv, false);
   }
-  if (initializer.status().static_start) initializer.forceMovingStart();
-  bootstrap.v0_world += dv;
+  const bool improving = dv.norm() < bootstrap.best_correction;
+  if (improving) {
+    bootstrap.best_correction = dv.norm();
+    bootstrap.best_v0_world = bootstrap.v0_world;
+  }
+  if (!improving) return requestReplay(bootstrap.best_v0_world, true);
+  if (bootstrap.iterations >= c.bootstrap_max_replays) return stopRecording();
+  requestReplay(bootstrap.v0_world + dv, false);
+}
+
+void Pipeline::Impl::requestReplay(const Eigen::Vector3d& v0_world, bool final_replay) {
+  bootstrap.v0_world = v0_world;
+  bootstrap.final_replay = final_replay;
   ++bootstrap.iterations;
   bootstrap.replay_requested = true;
 }
 
-std::unique_ptr<Pipeline::Impl> Pipeline::Impl::replayed(const Impl& old, bool flushing) {
+std::unique_ptr<Pipeline::Impl> Pipeline::Impl::replayed(const Impl& old, bool flushing,
+                                                         ProcessOutput& out) {
   auto next = std::make_unique<Impl>(old.config);
-  next->bootstrap.v0_world = old.bootstrap.v0_world;
-  next->bootstrap.iterations = old.bootstrap.iterations;
-  next->bootstrap.imu = old.bootstrap.imu;
-  next->bootstrap.scans = old.bootstrap.scans;
+  Bootstrap& b = next->bootstrap;
+  b.v0_world = old.bootstrap.v0_world;
+  b.iterations = old.bootstrap.iterations;
+  b.best_v0_world = old.bootstrap.best_v0_world;
+  b.best_correction = old.bootstrap.best_correction;
+  b.final_replay = old.bootstrap.final_replay;
+  b.imu = old.bootstrap.imu;
+  b.scans = old.bootstrap.scans;
   if (old.initializer.movingStartForced()) next->initializer.forceMovingStart();
-  for (const ImuSample& s : next->bootstrap.imu) next->acceptImu(s);
-  for (const Scan& s : next->bootstrap.scans) next->acceptScan(s);
-  // The replay's outputs repeat times already reported: they are dropped.
-  next->run(flushing ? std::numeric_limits<double>::infinity() : next->horizon(), flushing);
+  for (const ImuSample& s : b.imu) next->acceptImu(s);
+  for (const Scan& s : b.scans) next->acceptScan(s);
+  // Nothing of the start was published (withheld), so the replay's odometry is; its scan
+  // reports repeat scans already reported and are dropped.
+  ProcessOutput part =
+      next->run(flushing ? std::numeric_limits<double>::infinity() : next->horizon(), flushing);
+  std::move(part.odometry.begin(), part.odometry.end(), std::back_inserter(out.odometry));
   return next;
 }
 

@@ -9,6 +9,7 @@
 #include "pointwise_lio/core/filter.hpp"
 #include "pointwise_lio/core/health.hpp"
 #include "pointwise_lio/core/ikd_tree.hpp"
+#include "pointwise_lio/core/imu_noise.hpp"
 #include "pointwise_lio/core/initializer.hpp"
 #include "pointwise_lio/core/lidar_update.hpp"
 #include "pointwise_lio/core/pipeline.hpp"
@@ -49,11 +50,19 @@ struct Bootstrap {
   bool replay_requested = false;
   int iterations = 0;                                  ///< replays done so far
   Eigen::Vector3d v0_world = Eigen::Vector3d::Zero();  ///< initial velocity guess
+  /// The guess whose check showed the smallest correction so far (moving start), and it.
+  Eigen::Vector3d best_v0_world = Eigen::Vector3d::Zero();
+  double best_correction = std::numeric_limits<double>::infinity();
+  bool final_replay = false;   ///< replaying the best guess: the next check ends the bootstrap
+  bool motion_seen = false;    ///< static start: the IMU left rest before the map check
   std::vector<ImuSample> imu;  ///< raw inputs since the start, in arrival order
   std::vector<Scan> scans;
   PointwiseEkf imu_only;  ///< same start, IMU samples only
   double imu_only_time = 0.0;
   double start_time = 0.0;  ///< filter start (s)
+  /// Odometry of an undecided start: published only once the start stands (a replay would
+  /// otherwise make the published track jump), dropped when the start is replayed.
+  std::vector<Odometry> withheld;
 };
 
 /// The filter at the end of a healthy scan (time t).
@@ -81,6 +90,8 @@ struct Pipeline::Impl {
 
   // The algorithm, one step each.
   void processImu(const ImuSample& sample, ProcessOutput& out);
+  /// Feeds the online noise estimate; with imu/estimate_noise the filter uses its value.
+  void learnImuNoise(const ImuSample& sample_si);
   void processPointRun(PendingScan& scan, double t_end, ProcessOutput& out);
   void fusePointGroup(PendingScan& scan, ProcessOutput& out);
   void finishScan(PendingScan& scan, ProcessOutput& out);
@@ -88,12 +99,16 @@ struct Pipeline::Impl {
   Odometry odometry(double t) const;
   void startFilter();
   void checkBootstrap(const ScanReport& r);
+  /// Static start still unchecked by the map: the check is over once the IMU leaves rest or
+  /// init/static_check_span has passed (the start stood; nothing is replayed).
+  void watchStaticStart(const ImuSample& sample);
+  void requestReplay(const Eigen::Vector3d& v0_world, bool final_replay);
   void stopRecording();
   void record(const ImuSample& sample);
   void record(const Scan& scan);
   void followImuOnly(const ImuSample& sample, const Eigen::Vector3d& accel);
   /// A fresh Impl that has fused the old one's recorded inputs with its corrected v0.
-  static std::unique_ptr<Impl> replayed(const Impl& old, bool flushing);
+  static std::unique_ptr<Impl> replayed(const Impl& old, bool flushing, ProcessOutput& out);
   /// A fresh Impl after a health reset: counters, health report and events carried over, and
   /// with `keep_imu` the IMU samples not fused yet (they re-initialise it).
   static std::unique_ptr<Impl> restarted(Impl& old, bool keep_imu);
@@ -118,11 +133,14 @@ struct Pipeline::Impl {
   void enforceQueueBounds();
   void updateImuRate(double t);
   void emitOdometry(ProcessOutput& out);
+  /// Publishes the odometry withheld during the start once the start is decided.
+  void releaseWithheld(ProcessOutput& out);
   void sampleResidual(PendingScan& scan, const State& before, const Eigen::Vector3d& p_lidar);
 
   PipelineConfig config;
   ProcessNoise noise;
   ImuMeasurementModel imu_model;
+  ImuNoiseEstimator noise_estimator;
   PointUpdateConfig point_config;
   Extrinsic extrinsic;
 

@@ -16,6 +16,7 @@ void Pipeline::Impl::processImu(const ImuSample& sample, ProcessOutput& out) {
     filter.propagate(sample.t - filter_time, noise);
     filter_time = std::max(filter_time, sample.t);
     const Eigen::Vector3d accel = sample.accel_imu * initializer.status().accel_scale;
+    learnImuNoise(ImuSample{sample.t, sample.gyro_imu, accel});
     const ImuUpdateResult r = filter.updateImu(sample.gyro_imu, accel, imu_model);
     followImuOnly(sample, accel);
     ++totals.imu_samples;
@@ -25,6 +26,23 @@ void Pipeline::Impl::processImu(const ImuSample& sample, ProcessOutput& out) {
     if (!stateHealthy() && reset_requested) return;
   }
   emitOdometry(out);
+}
+
+void Pipeline::Impl::learnImuNoise(const ImuSample& s) {
+  unsigned gyro_clipped = 0, accel_clipped = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    const unsigned bit = 1u << axis;
+    if (imu_model.gyro_limit > 0.0 && std::abs(s.gyro_imu[axis]) >= imu_model.gyro_limit) {
+      gyro_clipped |= bit;
+    }
+    if (imu_model.accel_limit > 0.0 && std::abs(s.accel_imu[axis]) >= imu_model.accel_limit) {
+      accel_clipped |= bit;
+    }
+  }
+  noise_estimator.add(s, gyro_clipped, accel_clipped);
+  if (!config.imu.estimate_noise) return;
+  imu_model.gyro_noise = noise_estimator.noise().gyro;
+  imu_model.accel_noise = noise_estimator.noise().accel;
 }
 
 void Pipeline::Impl::processPointRun(PendingScan& scan, double t_end, ProcessOutput& out) {

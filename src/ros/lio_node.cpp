@@ -293,6 +293,7 @@ void LioNode::logInitStatus() {
     s.initialized = initialized;
     s.init_failed = status.state == core::InitState::kFailed;
     s.init_message = status.message;
+    s.imu_noise = pipeline_->imuNoise();
   });
 }
 

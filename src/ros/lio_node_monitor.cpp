@@ -1,12 +1,19 @@
 // LioNode monitoring: messages a user can act on when an input is silent, and diagnostics
 // (diagnostic_updater) for inputs and the estimator. Runs on the ROS callback thread.
 #include <algorithm>
+#include <cstdio>
 #include <sstream>
 
 #include "pointwise_lio/ros/lio_node.hpp"
 
 namespace pointwise_lio::ros1 {
 namespace {
+
+std::string vector3(const Eigen::Vector3d& v) {
+  char text[96];
+  std::snprintf(text, sizeof(text), "%.4g %.4g %.4g", v.x(), v.y(), v.z());
+  return text;
+}
 
 constexpr double kSilenceWarningPeriodS = 5.0;
 constexpr double kResubscribePeriodS = 2.0;
@@ -167,6 +174,8 @@ void LioNode::diagnoseEstimator(diagnostic_updater::DiagnosticStatusWrapper& sta
     status.summary(DiagnosticStatus::OK, "tracking");
   }
   status.add("initialisation", s.init_message);
+  status.add("IMU noise per sample (gyro rad/s | accel m/s^2, x y z)",
+             vector3(s.imu_noise.gyro) + " | " + vector3(s.imu_noise.accel));
   status.add("resets", s.resets);
   status.add("last reset reason", s.last_reset_reason);
   status.add("odometry not published (non-finite)", s.odometry_non_finite);

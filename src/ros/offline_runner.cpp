@@ -194,6 +194,11 @@ void OfflineRunner::Impl::finish(core::Pipeline& pipeline, double wall_s, double
   stats.scan_cpu_ms_max = percentile(stats.scan_cpu_ms, 1.0);
   stats.map_points = pipeline.mapSize();
   stats.init_status = pipeline.initStatus().message;
+  const core::ImuNoise noise = pipeline.imuNoise();
+  for (int a = 0; a < 3; ++a) {
+    stats.imu_gyro_noise_rad_s[a] = noise.gyro[a];
+    stats.imu_accel_noise_m_s2[a] = noise.accel[a];
+  }
   const std::string& dir = options.output_dir;
   tum->commit();
   tum.reset();

@@ -124,6 +124,12 @@ void writeBackend(std::ostringstream& out, const RunnerBackendStats& b) {
 
 }  // namespace
 
+namespace {
+std::string triple(const std::array<double, 3>& v) {
+  return "[" + number(v[0]) + ", " + number(v[1]) + ", " + number(v[2]) + "]";
+}
+}  // namespace
+
 std::string statsToJson(const RunnerStats& s) {
   std::ostringstream out;
   out << "{\n"
@@ -146,6 +152,8 @@ std::string statsToJson(const RunnerStats& s) {
       << "  \"peak_rss_mb\": " << number(s.peak_rss_mb) << ",\n"
       << "  \"map_points\": " << s.map_points << ",\n"
       << "  \"init_status\": " << jsonString(s.init_status) << ",\n"
+      << "  \"imu_noise\": {\"gyro_rad_s\": " << triple(s.imu_gyro_noise_rad_s)
+      << ", \"accel_m_s2\": " << triple(s.imu_accel_noise_m_s2) << "},\n"
       << "  \"cloud_decision\": " << jsonString(s.cloud_decision) << ",\n"
       << "  \"clock_message\": " << jsonString(s.clock_message) << ",\n"
       << "  \"warnings\": [";
@@ -168,12 +176,15 @@ std::string statsSummary(const RunnerStats& s, const std::string& output_dir) {
                 "(%zu refused) over %.2f s of data in %.2f s wall (%.1fx real time), %.2f s CPU; "
                 "per-scan CPU p50 %.1f ms, p95 %.1f ms, max %.1f ms; peak RSS %.0f MB; "
                 "%zu poses, %zu map points; saturated channel-samples: gyro %zu, accel %zu. "
-                "Init: %s.",
+                "Init: %s. IMU noise per sample: gyro %.3g %.3g %.3g rad/s, accel %.3g %.3g "
+                "%.3g m/s^2.",
                 s.scans, s.scans_refused, s.points, s.points_fused, s.imu_samples, s.imu_refused,
                 s.duration_s, s.wall_seconds, s.real_time_factor, s.cpu_seconds,
                 s.scan_cpu_ms_p50, s.scan_cpu_ms_p95, s.scan_cpu_ms_max, s.peak_rss_mb,
                 s.odometry, s.map_points, s.saturated_gyro_channels, s.saturated_accel_channels,
-                s.init_status.c_str());
+                s.init_status.c_str(), s.imu_gyro_noise_rad_s[0], s.imu_gyro_noise_rad_s[1],
+                s.imu_gyro_noise_rad_s[2], s.imu_accel_noise_m_s2[0], s.imu_accel_noise_m_s2[1],
+                s.imu_accel_noise_m_s2[2]);
   std::string summary = text;
   if (!s.cloud_decision.empty()) summary += " Point times: " + s.cloud_decision + ".";
   if (!s.clock_message.empty()) summary += " " + s.clock_message;

@@ -39,6 +39,10 @@ struct ImuConfig {
   double gyro_bias_walk = 1e-4;        ///< rad/s^2/sqrt(Hz)
   double accel_bias_walk = 1e-3;       ///< m/s^3/sqrt(Hz)
   double gravity_m_s2 = 9.81;          ///< local gravity magnitude
+  /// Learn the white noise of each axis from the data (imu_noise.hpp); gyro_noise and
+  /// accel_noise are then only the prior used before the first estimate.
+  bool estimate_noise = true;
+  double noise_window_s = 5.0;         ///< time constant of the online noise estimate
 
   template <class V>
   void visit(V& v) {
@@ -52,6 +56,9 @@ struct ImuConfig {
     v("gyro_bias_walk", gyro_bias_walk, "rad/s^2/sqrt(Hz)", "gyro bias random walk");
     v("accel_bias_walk", accel_bias_walk, "m/s^3/sqrt(Hz)", "accel bias random walk");
     v("gravity", gravity_m_s2, "m/s^2", "local gravity magnitude");
+    v("estimate_noise", estimate_noise, "",
+      "learn the per-axis white noise online (gyro_noise, accel_noise: priors)");
+    v("noise_window", noise_window_s, "s", "time constant of the online noise estimate");
   }
   void validate() const;
 };
@@ -145,8 +152,12 @@ struct MapConfig {
 
 struct InitConfig {
   double static_duration_s = 0.5;      ///< IMU data collected for static initialisation
-  double max_static_gyro_std = 0.05;   ///< rad/s; above it the start counts as moving
-  double max_static_accel_std = 0.5;   ///< m/s^2
+  // Stationarity (stationarity.hpp): over the window, the integrated rotation and velocity
+  // change stay within noise_sigmas * sigma * sqrt(T dt) of white noise of the measured
+  // per-sample std, plus these allowances. A vibrating robot that stands still is static.
+  double max_static_rotation_rad = 0.005;     ///< rad
+  double max_static_velocity_change_m_s = 0.02;  ///< m/s
+  double static_noise_sigmas = 3.0;
   bool allow_moving_start = true;      ///< initialise from a moving start instead of failing
   int min_samples = 10;                ///< IMU samples needed in the window at least
   /// Accel unit detection / check: the mean specific force must be within this fraction of
@@ -171,12 +182,20 @@ struct InitConfig {
   /// A start the IMU took as static, whose first map matches show a velocity above this, is
   /// re-initialised as a moving start (a constant-velocity start looks static to the IMU).
   double static_max_velocity_m_s = 0.03;
+  /// The map check of a static start is made only within this time after the start and while
+  /// the IMU still shows rest; later (the first scans did not match, the robot started moving)
+  /// the start is taken as the static start the IMU saw and is never redone.
+  double static_check_span_s = 1.0;
 
   template <class V>
   void visit(V& v) {
     v("static_duration", static_duration_s, "s", "IMU data used for static initialisation");
-    v("max_static_gyro_std", max_static_gyro_std, "rad/s", "gyro std limit of a static start");
-    v("max_static_accel_std", max_static_accel_std, "m/s^2", "accel std limit of a static start");
+    v("max_static_rotation", max_static_rotation_rad, "rad",
+      "rotation over the window beyond the noise band that still counts as static");
+    v("max_static_velocity_change", max_static_velocity_change_m_s, "m/s",
+      "velocity change over the window beyond the noise band that still counts as static");
+    v("static_noise_sigmas", static_noise_sigmas, "",
+      "width of the noise band of the stationarity test (sigma sqrt(T dt))");
     v("allow_moving_start", allow_moving_start, "", "initialise while moving");
     v("min_samples", min_samples, "", "IMU samples needed for initialisation at least");
     v("accel_unit_tolerance", accel_unit_tolerance, "",
@@ -197,6 +216,8 @@ struct InitConfig {
     v("bootstrap_max_scans", bootstrap_max_scans, "", "scans kept for the bootstrap at most");
     v("static_max_velocity", static_max_velocity_m_s, "m/s",
       "map-measured velocity above which a static-looking start is treated as moving");
+    v("static_check_span", static_check_span_s, "s",
+      "the map check of a static start is made within this time after the start at most");
   }
   void validate() const;
 };

@@ -58,8 +58,8 @@ using PoseExtrinsicJacobian = Eigen::Matrix<double, 12, 1>;
 
 /// IMU measurement model: z_gyro = omega + bg + n_g, z_acc = acc + ba + n_a.
 struct ImuMeasurementModel {
-  double gyro_noise = 0.01;     ///< rad/s per sample
-  double accel_noise = 0.1;     ///< m/s^2 per sample
+  Eigen::Vector3d gyro_noise = Eigen::Vector3d::Constant(0.01);  ///< rad/s per sample, per axis
+  Eigen::Vector3d accel_noise = Eigen::Vector3d::Constant(0.1);  ///< m/s^2 per sample, per axis
   double gyro_limit = 0.0;      ///< |reading| >= this is saturated (<= 0: none)
   double accel_limit = 0.0;     ///< m/s^2 (<= 0: none)
 };

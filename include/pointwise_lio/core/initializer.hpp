@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pointwise_lio/core/config.hpp"
+#include "pointwise_lio/core/imu_noise.hpp"
 #include "pointwise_lio/core/pipeline.hpp"
 #include "pointwise_lio/core/state.hpp"
 #include "pointwise_lio/core/types.hpp"
@@ -35,6 +36,8 @@ class Initializer {
   const State& state() const { return state_; }
   const StateCovariance& covariance() const { return covariance_; }
   double time() const { return time_; }
+  /// Per-axis white noise of the initialisation window (m/s^2 for the accel).
+  const ImuNoise& windowNoise() const { return noise_; }
   /// Clears the window and status (a forced moving start stays forced).
   void reset();
   /// Treats the next initialisation as a moving start whatever the IMU statistics say: the
@@ -53,6 +56,7 @@ class Initializer {
   State state_;
   StateCovariance covariance_ = StateCovariance::Identity();
   double time_ = 0.0;
+  ImuNoise noise_;
   bool force_moving_ = false;
 };
 

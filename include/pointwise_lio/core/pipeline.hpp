@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "pointwise_lio/core/config.hpp"
+#include "pointwise_lio/core/imu_noise.hpp"
 #include "pointwise_lio/core/types.hpp"
 
 namespace pointwise_lio::core {
@@ -110,6 +111,9 @@ class Pipeline {
   std::vector<Eigen::Vector3f> mapPoints() const;  ///< live local-map points, world frame
   std::size_t mapSize() const;
   const PipelineConfig& config() const;
+  /// Per-axis IMU noise the filter uses now: learned online (imu/estimate_noise), else the
+  /// configured imu/gyro_noise and imu/accel_noise.
+  ImuNoise imuNoise() const;
   /// T_imu_lidar in use: the online estimate with filter/estimate_extrinsic, else the configured.
   Eigen::Isometry3d T_imu_lidar() const;
   /// Covariance of [rotation (rad, LiDAR frame), translation (m)] of that estimate (0 if fixed).

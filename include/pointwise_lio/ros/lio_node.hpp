@@ -111,6 +111,7 @@ struct NodeStatsSnapshot {
   bool initialized = false;
   bool init_failed = false;
   std::string init_message = "waiting for IMU data";
+  core::ImuNoise imu_noise;          ///< per-sample noise the filter uses (learned or configured)
   std::string clock_message;       ///< clock mismatch diagnosis, "" when none
   std::string last_cloud_error;
   std::string cloud_decision;

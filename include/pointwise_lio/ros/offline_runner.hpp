@@ -5,6 +5,7 @@
 // Executable `run_bag` (src/nodes/offline_runner.cpp).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -69,6 +70,9 @@ struct RunnerStats {
   std::vector<double> scan_stamps;     ///< header stamp (s) of each scan in scan_cpu_ms
   std::size_t map_points = 0;
   std::string init_status;             ///< core InitStatus message
+  /// Per-axis IMU noise per sample the filter used at the end (learned or configured).
+  std::array<double, 3> imu_gyro_noise_rad_s{};
+  std::array<double, 3> imu_accel_noise_m_s2{};
   std::string cloud_decision;          ///< how point times were read
   std::string clock_message;           ///< clock mismatch diagnosis ("" when none)
   std::vector<std::string> warnings;   ///< distinct adapter warnings / errors (first of each)

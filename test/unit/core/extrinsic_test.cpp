@@ -145,8 +145,8 @@ TEST(Extrinsic, ImuUpdateAlsoCorrectsTheCorrelatedExtrinsic) {
     ha[idx::kAcc + axis] = ha[idx::kBa + axis] = 1.0;
     // Linear model: the residual after earlier corrections is the original minus h.dx.
     const double rg = (axis == 0 ? 0.1 : 0.0) - hg.dot(dx);
-    dx += denseUpdate(P, hg, rg, model.gyro_noise * model.gyro_noise);
-    dx += denseUpdate(P, ha, -ha.dot(dx), model.accel_noise * model.accel_noise);
+    dx += denseUpdate(P, hg, rg, model.gyro_noise[axis] * model.gyro_noise[axis]);
+    dx += denseUpdate(P, ha, -ha.dot(dx), model.accel_noise[axis] * model.accel_noise[axis]);
   }
   EXPECT_GT(dx.tail<6>().norm(), 1e-6);  // the test exercises the cross terms
   EXPECT_LT((fullError(a.filter, before) - dx).norm(), 1e-9);

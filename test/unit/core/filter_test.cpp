@@ -103,8 +103,8 @@ TEST(ImuUpdate, NoiseFreeImuReproducesAnalyticTrajectory) {
   noise.acc = 10.0;
   noise.bg_walk = noise.ba_walk = 1e-12;
   ImuMeasurementModel model;
-  model.gyro_noise = 1e-4;
-  model.accel_noise = 1e-3;
+  model.gyro_noise.setConstant(1e-4);
+  model.accel_noise.setConstant(1e-3);
   for (std::size_t i = 1; i < imu.size(); ++i) {
     ekf.propagate(imu[i].t - imu[i - 1].t, noise);
     ekf.updateImu(imu[i].gyro_imu, imu[i].accel_imu, model);

@@ -1,6 +1,6 @@
-// Slow, steady moving start: the IMU statistics of a start at ~0.7 m/s with little rotation pass
-// as static, so the pipeline checks every static-looking start against its first map matches
-// and redoes it as a moving start when the map shows motion. A true static start stays static.
+// Slow, steady moving start: a start at a constant ~0.7 m/s looks like rest to the IMU, so the
+// pipeline checks every static-looking start against its first map matches and redoes it as a
+// moving start when the map shows motion. A true static start stays static.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -63,10 +63,13 @@ StartResult runStart(const test::SyntheticConfig& sc, const PipelineConfig& pc) 
   return runStart(sc, pc, test::makeImu(sc));
 }
 
+// Moving at a steady 0.67 m/s from the first sample with a faint wobble: the IMU sees rest (a
+// constant velocity has no specific force), only the map can tell.
 test::SyntheticConfig slowStart(unsigned seed) {
   test::SyntheticConfig sc;
-  sc.static_s = -2.0;     // already moving at the first sample
-  sc.motion_scale = 1.0;  // ~0.7 m/s, gyro std ~0.03 rad/s: passes the static thresholds
+  sc.static_s = -2.0;      // already moving at the first sample
+  sc.motion_scale = 0.05;
+  sc.constant_velocity = Eigen::Vector3d(0.6, 0.3, 0.0);
   sc.duration_s = 6.0;
   sc.gyro_noise = 0.005;
   sc.accel_noise = 0.05;
@@ -80,8 +83,9 @@ TEST(MovingStart, SlowSteadyStartIsDetectedFromTheMapAndConverges) {
     std::printf("[figures] slow moving start seed %u: %s; settled %.4f m, final %.4f m\n", seed,
                 r.status.message.c_str(), r.settled, r.final_error);
     EXPECT_FALSE(r.status.static_start) << r.status.message;
-    EXPECT_LT(r.settled, 0.05) << "seed " << seed;
-    EXPECT_LT(r.final_error, 0.04) << "seed " << seed;
+    // Measured (seeds 7 / 3): settled 0.0115 / 0.0128 m, final 0.0055 / 0.0066 m.
+    EXPECT_LT(r.settled, 0.026) << "seed " << seed;
+    EXPECT_LT(r.final_error, 0.014) << "seed " << seed;
   }
 }
 
@@ -91,8 +95,9 @@ TEST(MovingStart, WithoutTheMapCheckTheSlowStartPassesAsStaticAndDrifts) {
   const StartResult r = runStart(slowStart(7u), pc);
   std::printf("[figures] slow moving start, no map check: %s; final %.4f m\n",
               r.status.message.c_str(), r.final_error);
+  // Measured (seed 7): final 0.121 m without the check, 0.0055 m with it.
   EXPECT_TRUE(r.status.static_start);
-  EXPECT_GT(r.final_error, 0.2);
+  EXPECT_GT(r.final_error, 0.06);
 }
 
 TEST(MovingStart, TrueStaticStartStaysStatic) {

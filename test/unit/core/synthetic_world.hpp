@@ -42,6 +42,8 @@ struct SyntheticConfig {
   double range_noise = 0.0;
   double gyro_clip = 1e9;         ///< per-channel clipping
   double spin_rate = 0.0;         ///< extra yaw rate about z after the static phase (rad/s)
+  /// Constant velocity from the first sample on (m/s, world frame): invisible to the IMU.
+  Eigen::Vector3d constant_velocity = Eigen::Vector3d::Zero();
   int rings = 16;
   int columns = 512;
   double scan_period_s = 0.1;
@@ -60,7 +62,8 @@ inline Pose truePose(const SyntheticConfig& c, double t) {
   const double tm = std::max(0.0, t - c.static_s);
   Pose pose;
   pose.p_world_imu = e * Eigen::Vector3d(1.5 * std::sin(0.7 * tm), 1.0 * std::sin(0.9 * tm),
-                                         0.3 * std::sin(1.3 * tm));
+                                         0.3 * std::sin(1.3 * tm)) +
+                     c.constant_velocity * t;
   Eigen::Vector3d phi = e * Eigen::Vector3d(0.2 * std::sin(1.1 * tm), 0.15 * std::sin(1.7 * tm),
                                             0.6 * std::sin(0.5 * tm));
   pose.R_world_imu = so3::Exp(Eigen::Vector3d(0, 0, c.spin_rate * tm * tm / (tm + 1.0))) *
