@@ -1,6 +1,6 @@
-// GPS model: the antenna (IMU pose + lever arm) in the world frame, rotated into ENU by the
-// configured heading, plus white noise, dropped inside outages, converted to WGS84 with
-// GeographicLib's LocalCartesian at the geodetic origin of the world frame.
+// GPS model: the antenna (IMU pose, mount included, + lever arm) in the world frame, rotated
+// into ENU by the configured heading, plus white noise, dropped inside outages, converted to
+// WGS84 with GeographicLib's LocalCartesian at the geodetic origin of the world frame.
 #include <GeographicLib/LocalCartesian.hpp>
 #include <cmath>
 
@@ -20,6 +20,7 @@ struct GpsGenerator::Geodetic {
 GpsGenerator::GpsGenerator(const SimConfig& config, const Trajectory& trajectory)
     : config_(config),
       trajectory_(trajectory),
+      mount_{Eigen::Quaterniond(rotationFromRpyDeg(imuMountRpyDeg(config.imu_mount)))},
       rng_(config.seed, kGpsStream),
       dt_(1.0 / config.gps.rate_hz),
       count_(config.gps.enable ? static_cast<std::int64_t>(
@@ -58,7 +59,7 @@ bool GpsGenerator::next(GpsSample& fix, bool& kept) {
   if (!kept) return true;
   Eigen::Quaterniond q_world_imu;
   Eigen::Vector3d p_world_imu;
-  trajectory_.pose(t, q_world_imu, p_world_imu);
+  mount_.pose(trajectory_, t, q_world_imu, p_world_imu);
   const Eigen::Vector3d p_world_antenna = p_world_imu + q_world_imu * g.lever_arm_imu;
   fix.t = config_.start_time_s + t;
   fix.p_enu_true =

@@ -42,7 +42,7 @@ std::vector<LidarRay> rotatingPattern(const LidarSpec& spec, const std::vector<d
 void ouster(LidarSpec& s, std::vector<LidarRay>& pattern, int rings, int columns) {
   if (columns == 0) columns = 1024;
   if (columns != 512 && columns != 1024 && columns != 2048) {
-    throw std::invalid_argument("lidar columns: Ouster supports 512, 1024 or 2048");
+    throw std::invalid_argument("columns: Ouster supports 512, 1024 or 2048");
   }
   s.family = "ouster";
   s.rings = rings;
@@ -151,7 +151,7 @@ LidarModel::LidarModel(const std::string& name, int columns) {
                                 "livox_mid360, hesai_xt32)");
   }
   if (columns != 0 && spec_.family != "ouster") {
-    throw std::invalid_argument("lidar columns: only Ouster models take a column count");
+    throw std::invalid_argument("columns: only Ouster models take a column count");
   }
 }
 

@@ -1,7 +1,9 @@
-// LiDAR model: each ray is cast from the LiDAR pose at its own firing time. Poses come from
-// a 50 us table of exact trajectory poses with linear / normalised-linear interpolation (error
-// below 1e-7 m and 1e-6 rad for the trajectories here), then range noise, dropouts and the
-// model's range limits.
+// LiDAR model: each ray is cast from the LiDAR pose at its own firing time, along the beam's
+// TRUE direction (nominal + per-beam error) from the TRUE extrinsic, against the static scene
+// and the movers at that time; the return (ReturnModel: foliage, clutter, outliers, range
+// errors, noise, dropouts) is reported along the NOMINAL beam direction, as a driver computes it
+// from its calibration. Poses come from a 50 us table of exact trajectory poses with linear /
+// normalised-linear interpolation (error below 1e-7 m and 1e-6 rad for the trajectories here).
 #include <algorithm>
 #include <cmath>
 
@@ -11,21 +13,22 @@
 namespace pointwise_lio::sim::detail {
 namespace {
 
-constexpr std::uint64_t kLidarStream = 2;
 constexpr double kPoseTableStep = 50e-6;  ///< s
 
 /// Exact T_world_lidar at fixed steps over one scan, interpolated in between.
 class PoseTable {
  public:
-  PoseTable(const Trajectory& trajectory, const Eigen::Quaterniond& q_imu_lidar,
-            const Eigen::Vector3d& p_imu_lidar, double t0, double span) : t0_(t0) {
+  PoseTable(const Trajectory& trajectory, const ImuMount& mount,
+            const Eigen::Quaterniond& q_imu_lidar, const Eigen::Vector3d& p_imu_lidar, double t0,
+            double span)
+      : t0_(t0) {
     const int n = static_cast<int>(std::ceil(span / kPoseTableStep)) + 2;
     q_.resize(n);
     p_.resize(n);
     for (int i = 0; i < n; ++i) {
       Eigen::Quaterniond q_world_imu;
       Eigen::Vector3d p_world_imu;
-      trajectory.pose(t0 + i * kPoseTableStep, q_world_imu, p_world_imu);
+      mount.pose(trajectory, t0 + i * kPoseTableStep, q_world_imu, p_world_imu);
       q_[i] = q_world_imu * q_imu_lidar;
       p_[i] = p_world_imu + q_world_imu * p_imu_lidar;
       if (i > 0 && q_[i].dot(q_[i - 1]) < 0.0) q_[i].coeffs() *= -1.0;  // same hemisphere
@@ -48,19 +51,33 @@ class PoseTable {
   std::vector<Eigen::Vector3d> p_;
 };
 
+void countSource(PointSource source, LidarTruth& truth) {
+  switch (source) {
+    case PointSource::kVegetation: ++truth.vegetation_points; break;
+    case PointSource::kMover: ++truth.mover_points; break;
+    case PointSource::kClutter: ++truth.clutter_points; break;
+    case PointSource::kOutlier: ++truth.outlier_points; break;
+    default: break;
+  }
+}
+
 }  // namespace
 
 void simulateLidar(const SimConfig& config, const Trajectory& trajectory, const Scene& scene,
                    const LidarModel& lidar, Recording& out, const ScanSink& sink,
                    const BeforeScan& before_scan) {
-  Random rng(config.seed, kLidarStream);
   const LidarSpec& spec = lidar.spec();
   const double period = spec.scan_period_s;
-  const bool noisy = !config.noise_free;
+  LidarTruth& truth = out.lidar_truth;
+  ReturnModel returns(config, scene, spec, truth);
+  const std::vector<Mover> movers = makeMovers(scene, truth.model.movers, config.seed);
+  const ImuMount mount{Eigen::Quaterniond(out.imu_truth.R_body_imu)};
   std::vector<LidarRay> rays;
   for (std::int64_t k = 0; (k + 1) * period <= config.duration_s + 1e-9; ++k) {
     const double scan_start = k * period;  // trajectory time (IMU clock, from the start)
-    const PoseTable poses(trajectory, out.q_imu_lidar, out.p_imu_lidar, scan_start, period);
+    const PoseTable poses(trajectory, mount, out.q_imu_lidar, out.p_imu_lidar, scan_start,
+                          period);
+    const MoverFrames mover_frames(movers, scan_start, period);
     lidar.scanRays(k, rays);
     core::Scan scan;
     ScanChannels channels;
@@ -75,24 +92,23 @@ void simulateLidar(const SimConfig& config, const Trajectory& trajectory, const 
         pose_time = ray.time_in_scan_s;
         poses.at(scan_start + pose_time, R_world_lidar, p_world_lidar);
       }
-      const auto hit = scene.castRay(p_world_lidar, R_world_lidar * ray.direction_lidar,
-                                     spec.min_range_m, spec.max_range_m);
-      if (!hit) continue;
-      double range = hit->range;
-      if (noisy) {
-        range += config.range_noise_m * rng.normal();
-        if (rng.uniform() < config.dropout_probability) continue;
-        if (range <= spec.min_range_m || range >= spec.max_range_m) continue;
-      }
-      const float reflectivity = scene.primitives()[hit->primitive].reflectivity;
+      const Eigen::Vector3d true_direction =
+          trueBeamDirection(ray.direction_lidar, truth.beam_elevation_error_rad[ray.ring],
+                            truth.beam_azimuth_error_rad[ray.ring]);
+      const auto r = returns.cast(p_world_lidar, R_world_lidar * true_direction, ray.ring,
+                                  movers.empty() ? nullptr : &mover_frames,
+                                  scan_start + ray.time_in_scan_s);
+      if (!r) continue;
       core::TimedPoint point;
       point.t = scan.stamp + ray.time_in_scan_s;
-      point.p_lidar = (ray.direction_lidar * range).cast<float>();
-      point.intensity = reflectivity / static_cast<float>(1.0 + 0.02 * range);
+      point.p_lidar = (ray.direction_lidar * r->range).cast<float>();
+      point.intensity = r->reflectivity / static_cast<float>(1.0 + 0.02 * r->range);
       scan.points.push_back(point);
       channels.ring.push_back(ray.ring);
       channels.column.push_back(ray.column);
-      channels.reflectivity.push_back(static_cast<std::uint8_t>(reflectivity));
+      channels.reflectivity.push_back(static_cast<std::uint8_t>(r->reflectivity));
+      channels.source.push_back(r->source);
+      countSource(r->source, truth);
     }
     ++out.scan_count;
     out.point_count += scan.points.size();

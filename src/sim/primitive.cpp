@@ -170,4 +170,26 @@ std::optional<double> Primitive::intersect(const Eigen::Vector3d& origin,
   return std::nullopt;
 }
 
+double Primitive::exitRange(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                            double t_entry) const {
+  if (type == PrimitiveType::kSphere) {
+    const Eigen::Vector3d rel = origin - center;
+    const double b = rel.dot(direction);
+    const double disc = b * b - (rel.squaredNorm() - radius * radius);
+    return disc > 0.0 ? std::max(t_entry, -b + std::sqrt(disc)) : t_entry;
+  }
+  if (type == PrimitiveType::kBox) {
+    const Eigen::Vector3d o = R_world_box.transpose() * (origin - center);
+    const Eigen::Vector3d d = R_world_box.transpose() * direction;
+    double t_exit = kInf;
+    for (int i = 0; i < 3; ++i) {
+      if (std::abs(d[i]) < 1e-300) continue;
+      t_exit = std::min(t_exit, std::max((-half_extents[i] - o[i]) / d[i],
+                                         (half_extents[i] - o[i]) / d[i]));
+    }
+    return std::max(t_entry, t_exit);
+  }
+  return t_entry;
+}
+
 }  // namespace pointwise_lio::sim

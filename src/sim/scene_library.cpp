@@ -18,10 +18,17 @@ constexpr double kPi = 3.14159265358979323846;
 void addTree(std::vector<Primitive>& out, const Vector2d& xy, double height, double crown) {
   out.push_back(Primitive::cylinder(xy, 0.0, height, 0.22, 60.0f));
   out.push_back(Primitive::sphere(Vector3d(xy.x(), xy.y(), height + 0.6 * crown), crown, 90.0f));
+  out.back().vegetation = true;
 }
 
-/// Outdoor campus: buildings inside and outside a 304 m loop, trees, curbs, lamp posts,
-/// ramps and embankments (tilted boxes) for uneven ground.
+/// A bush: foliage from the ground up (a sphere sunk into it).
+void addBush(std::vector<Primitive>& out, const Vector2d& xy, double radius) {
+  out.push_back(Primitive::sphere(Vector3d(xy.x(), xy.y(), 0.5 * radius), radius, 70.0f));
+  out.back().vegetation = true;
+}
+
+/// Outdoor campus: buildings inside and outside a 304 m loop, trees, bushes, curbs, lamp
+/// posts, ramps and embankments (tilted boxes) for uneven ground.
 Scene makeCampus() {
   TrackRegion track;
   track.half_extent = Vector2d(50.0, 35.0);
@@ -52,6 +59,9 @@ Scene makeCampus() {
     if (k % 3 == 0) {
       p.push_back(Primitive::cylinder(trackPoint(track, theta + 0.1, 0.9), 0.0, 4.5, 0.08, 200));
     }
+  }
+  for (int k = 0; k < 10; ++k) {  // bushes beyond the trees
+    addBush(p, trackPoint(track, 2.0 * kPi * (k + 0.25) / 10.0, 1.21), 0.7 + 0.1 * (k % 4));
   }
   p.push_back(Primitive::box(Vector3d(0, 39.5, 0.075), Vector3d(30, 0.15, 0.075), 60.0f));
   p.push_back(Primitive::box(Vector3d(0, -39.5, 0.075), Vector3d(30, 0.15, 0.075), 60.0f));

@@ -24,6 +24,7 @@ double hash01(int k) {
 void addTree(std::vector<Primitive>& out, const Vector2d& xy, double height, double crown) {
   out.push_back(Primitive::cylinder(xy, 0.0, height, 0.25, 60.0f));
   out.push_back(Primitive::sphere(Vector3d(xy.x(), xy.y(), height + 0.6 * crown), crown, 90.0f));
+  out.back().vegetation = true;
 }
 
 /// Heading of the track tangent at theta (counter-clockwise travel).
@@ -75,6 +76,13 @@ void addSparseRoadside(std::vector<Primitive>& p, const TrackRegion& track) {
   for (int k = 0; k < 9; ++k) {  // lamp posts
     const double theta = 1.6 + (2.0 * kPi - 2.4) * (k + 0.5 * hash01(k + 400)) / 9.0;
     p.push_back(Primitive::cylinder(trackPoint(track, theta, 1.06), 0.0, 5.0, 0.1, 200.0f));
+  }
+  for (int k = 0; k < 8; ++k) {  // bushes (foliage from the ground up)
+    const double theta = 1.5 + 4.5 * (k + 0.6 * hash01(k + 500)) / 8.0;
+    const double radius = 0.8 + 0.4 * hash01(k + 600);
+    const Vector2d xy = trackPoint(track, theta, 1.1);
+    p.push_back(Primitive::sphere(Vector3d(xy.x(), xy.y(), 0.5 * radius), radius, 70.0f));
+    p.back().vegetation = true;
   }
   const double sheds[][2] = {{2.2, 1.18}, {3.4, 0.82}, {4.6, 1.2}, {5.5, 0.84}};
   for (const auto& s : sheds) {

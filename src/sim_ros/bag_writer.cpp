@@ -19,6 +19,26 @@ rosbag::compression::CompressionType compressionType(const std::string& name) {
   throw std::invalid_argument("compression: none, bz2 or lz4 (got '" + name + "')");
 }
 
+/// The Velodyne field set asked for ("default": xyzirt).
+std::string velodyneFields(const BagOptions& o) {
+  return o.cloud_fields == "default" ? "xyzirt" : o.cloud_fields;
+}
+
+std::string velodyneLayout(const std::string& fields) {
+  if (fields == "xyzirt") {
+    return "velodyne_pointcloud XYZIRT: packed x y z intensity float32, ring uint16 @16, time "
+           "float32 @18 (s after stamp); point_step 22";
+  }
+  if (fields == "xyzir") {
+    return "velodyne_pointcloud XYZIR: packed x y z intensity float32, ring uint16 @16; "
+           "point_step 18";
+  }
+  if (fields == "xyzi") {
+    return "pcl::PointXYZI: x y z float32 @0/4/8, intensity float32 @16; point_step 32";
+  }
+  return "pcl::PointXYZ: x y z float32 @0/4/8; point_step 16";
+}
+
 BagDescription describe(const Recording& rec, const BagOptions& o) {
   BagDescription d;
   d.compression = o.compression;
@@ -28,11 +48,9 @@ BagDescription describe(const Recording& rec, const BagOptions& o) {
                      "float32 @16, t uint32 @20 (ns after stamp), reflectivity uint16 @24, ring "
                      "uint16 @26, ambient uint16 @28, range uint32 @32 (mm)";
   } else if (family == "velodyne") {
-    d.time_field = o.time_field ? "time" : "none";
-    d.cloud_layout = std::string("velodyne_pointcloud ") + (o.time_field ? "XYZIRT" : "XYZIR") +
-                     ": packed x y z intensity float32, ring uint16 @16" +
-                     (o.time_field ? ", time float32 @18 (s after stamp); point_step 22"
-                                   : "; point_step 18");
+    const std::string fields = velodyneFields(o);
+    d.time_field = fields == "xyzirt" ? "time" : "none";
+    d.cloud_layout = velodyneLayout(fields);
   } else if (family == "hesai") {
     d.time_field = "timestamp";
     d.cloud_layout = "HesaiLidar_General_ROS: x y z float32 @0/4/8, intensity float32 @16, "
@@ -59,7 +77,7 @@ void writeScan(rosbag::Bag& bag, const ScanView& v, const BagDescription& d,
   if (family == "ouster") {
     bag.write(topic, when, ousterCloud(v));
   } else if (family == "velodyne") {
-    bag.write(topic, when, velodyneCloud(v, o.time_field));
+    bag.write(topic, when, velodyneCloud(v, velodyneFields(o)));
   } else if (family == "hesai") {
     bag.write(topic, when, hesaiCloud(v));
   } else if (d.cloud_message_type == "livox_ros_driver/CustomMsg") {
@@ -99,8 +117,15 @@ BagWriter::BagWriter(const std::string& path, const Recording& rec, const BagOpt
   if (options.livox_driver != 0 && options.livox_driver != 1 && options.livox_driver != 2) {
     throw std::invalid_argument("livox_driver: 1 or 2");
   }
-  if (!options.time_field && rec.lidar.family != "velodyne") {
-    throw std::invalid_argument("time_field: only Velodyne clouds can omit it");
+  const std::string& fields = options.cloud_fields;
+  if (fields != "default" && rec.lidar.family != "velodyne") {
+    throw std::invalid_argument("cloud_fields: only Velodyne clouds take xyzirt, xyzir, xyzi or "
+                                "xyz (got '" + fields + "' for " + rec.lidar.name + ")");
+  }
+  if (fields != "default" && fields != "xyzirt" && fields != "xyzir" && fields != "xyzi" &&
+      fields != "xyz") {
+    throw std::invalid_argument("cloud_fields: xyzirt, xyzir, xyzi or xyz (got '" + fields +
+                                "')");
   }
   description_ = describe(rec, options);
   bag_.setCompression(compressionType(options.compression));

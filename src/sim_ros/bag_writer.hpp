@@ -1,6 +1,6 @@
 // Writes a Recording as a ROS 1 bag through the rosbag C++ API: IMU and LiDAR messages in
-// the real drivers' layouts (and GPS fixes as sensor_msgs/NavSatFix on /gps/fix when enabled), in record-time order (IMU at its stamp, a scan when its sweep
-// ends). Deterministic: the same recording gives the same bytes. Scans can be streamed in as
+// the real drivers' layouts (and GPS fixes as sensor_msgs/NavSatFix on /gps/fix when
+// enabled), in record-time order (IMU at its stamp, a scan when its sweep ends). Deterministic: the same recording gives the same bytes. Scans can be streamed in as
 // simulate() makes them (BagWriter), so long recordings need little memory.
 #pragma once
 
@@ -18,7 +18,10 @@ namespace pointwise_lio::sim {
 struct BagOptions {
   bool livox_custom_msg = false;  ///< Livox: CustomMsg instead of PointCloud2
   int livox_driver = 0;           ///< CustomMsg package: 1 | 2 (0: Avia 1, Mid-360 2)
-  bool time_field = true;         ///< Velodyne: false writes XYZIR without "time"
+  /// Velodyne point fields: xyzirt (velodyne_pointcloud), xyzir (old drivers, no time), xyzi
+  /// (pcl::PointXYZI, point_step 32) or xyz (pcl::PointXYZ, point_step 16); other models
+  /// "default" only.
+  std::string cloud_fields = "default";
   std::string compression = "none";  ///< none | bz2 | lz4
 };
 

@@ -96,24 +96,28 @@ sensor_msgs::PointCloud2 ousterCloud(const ScanView& v) {
   return cloud;
 }
 
-sensor_msgs::PointCloud2 velodyneCloud(const ScanView& v, bool time_field) {
+sensor_msgs::PointCloud2 velodyneCloud(const ScanView& v, const std::string& fields) {
   const core::Scan& s = v.scan;
   const ScanChannels& ch = v.channels;
   sensor_msgs::PointCloud2 cloud;
   cloud.header = header(s.stamp, v.lidar.lidar_frame, v.seq);
-  CloudWriter w(cloud, time_field ? 22 : 18);
+  const bool pcl_xyz = fields == "xyz", pcl_xyzi = fields == "xyzi";
+  const bool ring = fields == "xyzir" || fields == "xyzirt", time = fields == "xyzirt";
+  const std::uint32_t step = pcl_xyz ? 16 : pcl_xyzi ? 32 : time ? 22 : 18;
+  const std::uint32_t intensity_offset = pcl_xyzi ? 16 : 12;
+  CloudWriter w(cloud, step);
   w.field("x", 0, PointField::FLOAT32);
   w.field("y", 4, PointField::FLOAT32);
   w.field("z", 8, PointField::FLOAT32);
-  w.field("intensity", 12, PointField::FLOAT32);
-  w.field("ring", 16, PointField::UINT16);
-  if (time_field) w.field("time", 18, PointField::FLOAT32);
+  if (!pcl_xyz) w.field("intensity", intensity_offset, PointField::FLOAT32);
+  if (ring) w.field("ring", 16, PointField::UINT16);
+  if (time) w.field("time", 18, PointField::FLOAT32);
   w.resize(1, static_cast<std::uint32_t>(s.points.size()));
   for (size_t i = 0; i < s.points.size(); ++i) {
     w.xyz(i, s.points[i].p_lidar);
-    w.set(i, 12, static_cast<float>(ch.reflectivity[i]));
-    w.set(i, 16, ch.ring[i]);
-    if (time_field) w.set(i, 18, static_cast<float>(s.points[i].t - s.stamp));
+    if (!pcl_xyz) w.set(i, intensity_offset, static_cast<float>(ch.reflectivity[i]));
+    if (ring) w.set(i, 16, ch.ring[i]);
+    if (time) w.set(i, 18, static_cast<float>(s.points[i].t - s.stamp));
   }
   return cloud;
 }
@@ -195,7 +199,6 @@ sensor_msgs::Imu imuMessage(const Recording& rec, size_t index, std::uint32_t se
 }
 
 sensor_msgs::Imu imuMessage(const Recording& rec, const core::ImuSample& s, std::uint32_t seq) {
-  const SimConfig& c = rec.config;
   sensor_msgs::Imu msg;
   msg.header = header(s.t, rec.lidar.imu_frame, seq);
   msg.orientation.w = 1.0;
@@ -206,12 +209,7 @@ sensor_msgs::Imu imuMessage(const Recording& rec, const core::ImuSample& s, std:
   msg.linear_acceleration.x = s.accel_imu.x();
   msg.linear_acceleration.y = s.accel_imu.y();
   msg.linear_acceleration.z = s.accel_imu.z();
-  const double accel_scale = c.accel_in_g ? 1.0 / kStandardGravity : 1.0;
-  for (int i = 0; i < 3; ++i) {
-    msg.angular_velocity_covariance[4 * i] = c.gyro_noise_rad_s * c.gyro_noise_rad_s;
-    msg.linear_acceleration_covariance[4 * i] =
-        std::pow(c.accel_noise_m_s2 * accel_scale, 2);
-  }
+  // Covariances stay zero: "unknown" (REP 145), the noise is the recording's truth.
   return msg;
 }
 

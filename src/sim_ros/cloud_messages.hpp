@@ -27,9 +27,10 @@ struct ScanView {
 sensor_msgs::PointCloud2 ousterCloud(const ScanView& v);
 
 /// velodyne_pointcloud XYZIRT: packed x y z intensity float32, ring uint16 @16, time float32
-/// @18 (s after the header stamp = scan start); point_step 22. Without the time field: XYZIR,
-/// point_step 18.
-sensor_msgs::PointCloud2 velodyneCloud(const ScanView& v, bool time_field);
+/// @18 (s after the header stamp = scan start); point_step 22. "xyzir": without the time field,
+/// point_step 18; "xyzi": pcl::PointXYZI (intensity @16, point_step 32); "xyz": pcl::PointXYZ
+/// (point_step 16). Points in firing order, as the driver publishes them.
+sensor_msgs::PointCloud2 velodyneCloud(const ScanView& v, const std::string& fields);
 
 /// livox_ros_driver2 PointCloud2: packed x y z intensity float32, tag uint8 @16, line uint8
 /// @17, timestamp float64 @18 (absolute ns); point_step 26.
@@ -43,7 +44,9 @@ sensor_msgs::PointCloud2 hesaiCloud(const ScanView& v);
 template <class Msg>
 Msg livoxCustomMsg(const ScanView& v);
 
-/// sensor_msgs/Imu without orientation (orientation_covariance[0] = -1).
+/// sensor_msgs/Imu without orientation (orientation_covariance[0] = -1); the rate and
+/// acceleration covariances are zero ("unknown", as many drivers publish them): the true noise
+/// is not handed to the estimator.
 sensor_msgs::Imu imuMessage(const Recording& rec, size_t index, std::uint32_t seq);
 /// The same for one sample; `rec` needs only its config and LiDAR spec (a streamed header).
 sensor_msgs::Imu imuMessage(const Recording& rec, const core::ImuSample& s, std::uint32_t seq);

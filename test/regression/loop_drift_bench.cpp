@@ -7,6 +7,7 @@
 //                        gyro_bias_walk=.. accel_bias_walk=.. columns=.. backend=1]
 // backend=1 (when built with the back-end): also the back-end's corrected trajectory
 // (threaded = false), the loops accepted and the unaligned errors of both every 15 s.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -47,15 +48,20 @@ sim::SimConfig simConfig(const std::map<std::string, std::string>& a) {
   sc.lidar = a.at("lidar");
   sc.duration_s = std::stod(a.at("duration"));
   sc.seed = std::stoull(a.at("seed"));
-  auto number = [&](const char* key, double& field) {
-    if (a.count(key)) field = std::stod(a.at(key));
+  // IMU keys edit the recording's IMU preset; the noise keys are per-sample stds at the rate.
+  sim::ImuErrorModel imu = sim::resolveImuModel(sc);
+  bool edited = false;
+  auto number = [&](const char* key, double& field, double scale = 1.0) {
+    if (a.count(key)) field = std::stod(a.at(key)) * scale, edited = true;
   };
-  number("gyro_noise", sc.gyro_noise_rad_s);
-  number("accel_noise", sc.accel_noise_m_s2);
-  number("gyro_bias_walk", sc.gyro_bias_walk);
-  number("accel_bias_walk", sc.accel_bias_walk);
-  number("gyro_bias_initial", sc.gyro_bias_initial);
-  number("accel_bias_initial", sc.accel_bias_initial);
+  const double per_sample = 1.0 / std::sqrt(sc.imu_rate_hz);
+  number("gyro_noise", imu.gyro_noise_density, per_sample);
+  number("accel_noise", imu.accel_noise_density, per_sample);
+  number("gyro_bias_walk", imu.gyro_bias_walk);
+  number("accel_bias_walk", imu.accel_bias_walk);
+  number("gyro_bias_initial", imu.gyro_bias_initial);
+  number("accel_bias_initial", imu.accel_bias_initial);
+  if (edited) sc.imu_model = imu;
   if (a.count("columns")) sc.lidar_columns = std::stoi(a.at("columns"));
   return sc;
 }

@@ -24,6 +24,9 @@ struct Primitive {
   double radius = 1.0;       ///< cylinder / sphere radius, m
   double half_height = 1.0;  ///< cylinder half height, m
   float reflectivity = 50.0f;  ///< 0..255, drives the simulated intensity
+  /// Foliage (tree crowns, bushes): returns scatter inside it instead of on its surface
+  /// (LidarErrorModel::vegetation_scatter_m); a hard surface when that is 0.
+  bool vegetation = false;
 
   static Primitive plane(const Eigen::Vector3d& normal, double offset, float reflectivity);
   /// Box rotated by yaw (about z), then pitch (about y), then roll (about x).
@@ -42,6 +45,9 @@ struct Primitive {
   /// Nearest ray parameter in (t_min, t_max) where origin + t * direction enters the surface.
   std::optional<double> intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                                   double t_min, double t_max) const;
+  /// Where a ray that entered at t_entry leaves a sphere or box (t_entry for other types).
+  double exitRange(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                   double t_entry) const;
 };
 
 /// Where trajectories may run: a track (rounded rectangle) with clearance from every primitive.

@@ -8,12 +8,14 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "pointwise_lio/core/types.hpp"
 #include "pointwise_lio/sim/lidar_model.hpp"
+#include "pointwise_lio/sim/sensor_errors.hpp"
 
 namespace pointwise_lio::sim {
 
@@ -47,6 +49,10 @@ struct GpsSample {
   Eigen::Vector3d p_enu_true = Eigen::Vector3d::Zero();  ///< antenna without noise (for tests)
 };
 
+/// A recording's configuration. The defaults are realistic (at least as hard as a real robot):
+/// an IMU preset per platform (vibration, scale, misalignment, drift), LiDAR field
+/// imperfections, a nominal extrinsic 0.5 deg / 1 cm off the true one and LiDAR stamps 3 ms late.
+/// setIdeal() gives the old quiet, perfectly calibrated recording; noise_free exact measurements.
 struct SimConfig {
   std::string scene = "campus";          ///< campus | warehouse | corridor | park
   std::string trajectory = "handheld";   ///< handheld | legged | drone | aggressive | loop |
@@ -59,38 +65,62 @@ struct SimConfig {
   double static_start_s = 1.0;
   // IMU
   double imu_rate_hz = 200.0;
-  double gyro_range_rad_s = 35.0;        ///< per-channel clipping (saturation)
+  double gyro_range_rad_s = 35.0;        ///< per-channel clipping (saturation), datasheet
   double accel_range_m_s2 = 78.4532;
   bool accel_in_g = false;               ///< Livox built-in IMUs report in g
-  double gyro_noise_rad_s = 0.002;       ///< white noise std per sample
-  double accel_noise_m_s2 = 0.02;
-  double gyro_bias_walk = 1e-5;          ///< rad/s^2/sqrt(Hz)
-  double accel_bias_walk = 1e-4;         ///< m/s^3/sqrt(Hz)
-  double gyro_bias_initial = 0.003;      ///< rad/s, std of the initial bias per axis
-  double accel_bias_initial = 0.03;      ///< m/s^2, std of the initial bias per axis
+  /// The IMU's error model: a preset (imuPresetNames(); "auto" = defaultImuPreset(trajectory)),
+  /// unless imu_model is set (then it is used as it is).
+  std::string imu_preset = "auto";
+  std::optional<ImuErrorModel> imu_model;
+  /// Orientation of the IMU on the body: a name (imuMountNames()) or "roll,pitch,yaw" in deg.
+  /// The trajectory moves the body; the IMU frame (and so the ground truth) is turned by it.
+  std::string imu_mount = "none";
   double imu_time_jitter_s = 0.0;
   double imu_dropout_probability = 0.0;
-  bool noise_free = false;               ///< exact IMU and ranges (for tests)
+  /// Exact measurements: no IMU error of any kind, no LiDAR noise, beam or range error,
+  /// dropout, clutter or vegetation scatter. The calibration given to the user (nominal
+  /// extrinsic, unknown time offset) and the movers stay as configured.
+  bool noise_free = false;
   // LiDAR
   bool lidar_enabled = true;             ///< false: IMU and ground truth only (fast, for tests)
-  double range_noise_m = 0.01;
-  double dropout_probability = 0.01;
+  LidarErrorModel lidar_errors;          ///< field imperfections of the LiDAR
   int lidar_columns = 0;                 ///< Ouster: 512 | 1024 | 2048 (0: 1024)
-  /// true: T_imu_lidar is the LiDAR model's documented default (LidarSpec); false: the
-  /// p_imu_lidar / q_imu_lidar below.
+  /// true: T_imu_lidar follows from the LiDAR model's default placement on the body (LidarSpec)
+  /// and the IMU mount; false: the p_imu_lidar / q_imu_lidar below (the true extrinsic).
   bool use_model_extrinsic = true;
   /// T_imu_lidar (maps LiDAR-frame points into the IMU frame).
   Eigen::Vector3d p_imu_lidar = Eigen::Vector3d(0.0, 0.0, 0.05);
   Eigen::Quaterniond q_imu_lidar = Eigen::Quaterniond::Identity();
-  double lidar_time_offset_s = 0.0;      ///< LiDAR clock minus IMU clock
+  /// The nominal extrinsic handed to the user is the true one turned by this angle about an
+  /// axis and shifted by this distance along a direction both drawn per seed.
+  double extrinsic_rotation_error_deg = 0.5;
+  double extrinsic_translation_error_m = 0.01;
+  double lidar_time_offset_s = 0.003;    ///< LiDAR clock minus IMU clock (the user is not told)
   double start_time_s = 1000.0;          ///< absolute time of the first sample
   GpsSimConfig gps;                      ///< optional GPS fixes
 };
+
+/// The old simulator: quiet IMU (imu_preset quiet), perfect calibration, no clutter, vegetation
+/// scatter or movers, no time offset; range noise and dropouts as before. Keeps the rest.
+void setIdeal(SimConfig& config);
+
+/// The IMU model a configuration asks for (imu_model, or the preset, resolved by trajectory)
+/// and the preset's name ("custom" for an explicit imu_model).
+ImuErrorModel resolveImuModel(const SimConfig& config, std::string* preset_name = nullptr);
 
 struct GroundTruthPose {
   double t = 0.0;
   Eigen::Quaterniond q_world_imu = Eigen::Quaterniond::Identity();
   Eigen::Vector3d p_world_imu = Eigen::Vector3d::Zero();
+};
+
+/// Where a simulated return came from (ScanChannels::source; truth, not in the bag).
+enum class PointSource : std::uint8_t {
+  kSurface = 0,     ///< a static surface
+  kVegetation = 1,  ///< scattered inside a tree crown or bush
+  kMover = 2,       ///< a pedestrian, car or forklift
+  kClutter = 3,     ///< near clutter (dust, rain), not on any surface
+  kOutlier = 4,     ///< far outlier beyond the surface (multipath)
 };
 
 /// Per-point driver fields of one scan, parallel to Scan::points.
@@ -99,6 +129,7 @@ struct ScanChannels {
   std::vector<std::uint16_t> ring;     ///< beam / line
   std::vector<std::uint32_t> column;   ///< firing index (organised clouds: the column)
   std::vector<std::uint8_t> reflectivity;
+  std::vector<PointSource> source;     ///< truth: what the ray hit
 };
 
 struct Recording {
@@ -110,10 +141,16 @@ struct Recording {
   std::vector<ScanChannels> channels;    ///< parallel to scans
   std::vector<GpsSample> gps;            ///< fixes in time order (config.gps.enable)
   LidarSpec lidar;                       ///< model, topics, frames, ranges
-  Eigen::Vector3d p_imu_lidar = Eigen::Vector3d::Zero();  ///< T_imu_lidar actually used
+  /// The TRUE T_imu_lidar (used to simulate; includes the IMU mount).
+  Eigen::Vector3d p_imu_lidar = Eigen::Vector3d::Zero();
   Eigen::Quaterniond q_imu_lidar = Eigen::Quaterniond::Identity();
+  /// The NOMINAL T_imu_lidar: what the user is given (pointwise_lio.yaml).
+  Eigen::Vector3d p_imu_lidar_nominal = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_imu_lidar_nominal = Eigen::Quaterniond::Identity();
   Eigen::Vector3d gyro_bias_initial = Eigen::Vector3d::Zero();   ///< rad/s, drawn
   Eigen::Vector3d accel_bias_initial = Eigen::Vector3d::Zero();  ///< m/s^2, drawn
+  ImuTruth imu_truth;                    ///< IMU model, mount, draws, measured stds
+  LidarTruth lidar_truth;                ///< LiDAR imperfections drawn, points per source
   double generation_time_s = 0.0;        ///< wall-clock time simulate() took
   std::size_t imu_count = 0;             ///< IMU samples made (also when streamed)
   std::size_t scan_count = 0;            ///< scans made (also when streamed)

@@ -102,8 +102,9 @@ TEST(Imu, AccelInGAndNoiseStatistics) {
   for (size_t k = 0; k < g.imu.size(); ++k) {
     EXPECT_NEAR(g.imu[k].accel_imu.x() * kStandardGravity, ms2.imu[k].accel_imu.x(), 1e-12);
   }
-  // With noise: the static part's spread matches the configured white noise.
+  // With the quiet (ideal) IMU's noise: the static part's spread matches its white noise.
   SimConfig n = imuOnly("handheld", 4.0);
+  setIdeal(n);
   n.noise_free = false;
   n.duration_s = 40.0;
   n.static_start_s = 30.0;
@@ -118,7 +119,8 @@ TEST(Imu, AccelInGAndNoiseStatistics) {
   }
   const Eigen::Vector3d mean = sum / count;
   const Eigen::Vector3d stddev = (sum2 / count - mean.cwiseAbs2()).cwiseSqrt();
-  EXPECT_NEAR(stddev.x(), n.gyro_noise_rad_s, 0.2 * n.gyro_noise_rad_s);
+  const double white = imuPreset("quiet").gyro_noise_density * std::sqrt(n.imu_rate_hz);
+  EXPECT_NEAR(stddev.x(), white, 0.2 * white);
   EXPECT_NEAR(mean.x(), noisy.gyro_bias_initial.x(), 4e-4);
 }
 

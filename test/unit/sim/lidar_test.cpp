@@ -16,8 +16,10 @@
 namespace pointwise_lio::sim {
 namespace {
 
+/// Exact returns with perfect calibration (ideal: no beam errors, movers or time offset).
 SimConfig shortRecording(const std::string& lidar) {
   SimConfig c;
+  setIdeal(c);
   c.lidar = lidar;
   c.scene = "warehouse";
   c.trajectory = "handheld";
@@ -29,11 +31,15 @@ SimConfig shortRecording(const std::string& lidar) {
 
 class EveryLidar : public ::testing::TestWithParam<std::string> {};
 
-/// Largest |signed distance| of the recorded points put into the world with the exact pose at
-/// each point's own time (every 7th point of scans first, first + step, ...).
+/// Largest |signed distance| of the recorded static-surface points put into the world with the
+/// exact IMU pose (the body's, turned by the mount) at each point's own time and the TRUE
+/// extrinsic (every 7th point of scans first, first + step, ...). `movers_off`: how many mover
+/// points lie more than 5 cm from every static surface, of `movers` checked.
 double worstSurfaceDistance(const SimConfig& c, size_t first_scan, size_t scan_step,
-                            size_t* checked) {
+                            size_t* checked, size_t* movers = nullptr,
+                            size_t* movers_off = nullptr) {
   const Recording rec = simulate(c);
+  const Eigen::Quaterniond q_body_imu(rec.imu_truth.R_body_imu);
   const Scene scene = makeScene(c.scene);
   TrajectoryOptions options;
   options.duration_s = c.duration_s;
@@ -45,11 +51,18 @@ double worstSurfaceDistance(const SimConfig& c, size_t first_scan, size_t scan_s
     for (size_t i = 0; i < scan.points.size(); i += 7) {
       const core::TimedPoint& pt = scan.points[i];
       const double t_imu = pt.t - c.lidar_time_offset_s - c.start_time_s;  // trajectory time
-      Eigen::Quaterniond q_world_imu;
+      Eigen::Quaterniond q_world_body;
       Eigen::Vector3d p_world_imu;
-      traj.pose(t_imu, q_world_imu, p_world_imu);
+      traj.pose(t_imu, q_world_body, p_world_imu);
+      const Eigen::Quaterniond q_world_imu = q_world_body * q_body_imu;
       const Eigen::Vector3d p_imu = rec.q_imu_lidar * pt.p_lidar.cast<double>() + rec.p_imu_lidar;
-      worst = std::max(worst, std::abs(scene.signedDistance(q_world_imu * p_imu + p_world_imu)));
+      const double d = std::abs(scene.signedDistance(q_world_imu * p_imu + p_world_imu));
+      if (rec.channels[k].source[i] == PointSource::kMover) {
+        if (movers) ++*movers;
+        if (movers_off) *movers_off += d > 0.05;
+        continue;
+      }
+      worst = std::max(worst, d);
       ++*checked;
     }
   }
@@ -74,6 +87,27 @@ TEST(Lidar, PointsLieOnSurfacesDuringA60RadPerSecondSpin) {
   const double worst = worstSurfaceDistance(c, 35, 1, &checked);
   EXPECT_GT(checked, 10000u);
   EXPECT_LT(worst, 2e-4);
+}
+
+// The realistic defaults, measured exactly (noise_free): the IMU mounted upside down and
+// yawed 90 deg, the LiDAR 3 ms late, movers in the warehouse. Static points still lie on the
+// surfaces with the true extrinsic and the mount; mover points mostly do not.
+TEST(Lidar, ExactPointsWithMountTimeOffsetAndMovers) {
+  SimConfig c;
+  c.scene = "warehouse";
+  c.trajectory = "legged";
+  c.lidar = "velodyne_vlp16";
+  c.imu_mount = "upside_down_yaw90";
+  c.noise_free = true;
+  c.duration_s = 3.0;
+  c.static_start_s = 0.5;
+  ASSERT_EQ(c.lidar_time_offset_s, 0.003);
+  size_t checked = 0, movers = 0, movers_off = 0;
+  const double worst = worstSurfaceDistance(c, 0, 3, &checked, &movers, &movers_off);
+  EXPECT_GT(checked, 10000u);
+  EXPECT_LT(worst, 2e-4);
+  EXPECT_GT(movers, 20u) << "the warehouse's forklifts and pedestrians must be seen";
+  EXPECT_GT(movers_off, 0.8 * movers);
 }
 
 TEST_P(EveryLidar, TimesMonotonicWithinTheScanPeriod) {
@@ -144,9 +178,9 @@ TEST(Lidar, CustomExtrinsicIsUsed) {
   EXPECT_LT(rec.q_imu_lidar.angularDistance(c.q_imu_lidar), 1e-12);
   SimConfig ouster = shortRecording("ouster_os1_64");
   ouster.lidar_enabled = false;
-  EXPECT_EQ(simulate(ouster).q_imu_lidar.angularDistance(
+  EXPECT_LT(simulate(ouster).q_imu_lidar.angularDistance(
                 Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()))),
-            0.0);
+            1e-12);
 }
 
 }  // namespace

@@ -151,11 +151,12 @@ TEST(Simulator, RejectsBadConfigurationsNamingTheField) {
   c.duration_s = 1.2;
   expectRejected(c, "duration");
   c = small();
-  c.dropout_probability = 1.0;
-  expectRejected(c, "dropout_probability");
+  c.lidar_errors.dropout_probability = 1.0;
+  expectRejected(c, "dropout");
   c = small();
-  c.gyro_noise_rad_s = -1;
-  expectRejected(c, "gyro_noise");
+  c.imu_model = imuPreset("quiet");
+  c.imu_model->gyro_noise_density = -1;
+  expectRejected(c, "gyro_noise_density");
   c = small();
   c.scene = "mars";
   expectRejected(c, "scene");

@@ -11,6 +11,9 @@
 #include <sensor_msgs/NavSatFix.h>
 #include <sensor_msgs/PointCloud2.h>
 
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -20,6 +23,7 @@
 #include <memory>
 
 #include "pointwise_lio/core/config.hpp"
+#include "pointwise_lio/ros/cloud_adapter.hpp"
 #include "pointwise_lio/ros/input_config.hpp"
 #include "pointwise_lio/ros/livox_custom_msg.hpp"
 #include "pointwise_lio/ros/params.hpp"
@@ -220,6 +224,8 @@ TEST_P(EveryCloudLayout, DriverLayoutAndTimesMatchTheRecording) {
       EXPECT_EQ(imu->header.frame_id, rec.lidar.imu_frame);
       EXPECT_NEAR(imu->header.stamp.toSec(), rec.imu[imus].t, 1e-6);
       EXPECT_EQ(imu->angular_velocity.x, rec.imu[imus].gyro_imu.x());
+      EXPECT_EQ(imu->angular_velocity_covariance[0], 0.0) << "no truth in the messages";
+      EXPECT_EQ(imu->linear_acceleration_covariance[4], 0.0);
       ++imus;
       continue;
     }
@@ -289,13 +295,69 @@ TEST(BagWriter, LivoxCustomMsgAndNoTimeFieldOptions) {
   EXPECT_EQ(k, avia.scans.size());
   bag.close();
   BagOptions no_time;
-  no_time.time_field = false;
+  no_time.cloud_fields = "xyzir";
   EXPECT_EQ(writeBag((dir / "v.bag").string(), simulate(shortConfig("velodyne_vlp16")), no_time)
                 .time_field,
             "none");
   EXPECT_THROW(writeBag((dir / "x.bag").string(), avia, no_time), std::invalid_argument);
+  BagOptions bad;
+  bad.cloud_fields = "xyzt";
+  EXPECT_THROW(writeBag((dir / "y.bag").string(), simulate(shortConfig("velodyne_vlp16")), bad),
+               std::invalid_argument);
   fs::remove_all(dir);
 }
+
+/// A Velodyne recording with only x, y, z (pcl::PointXYZ) or x, y, z, intensity
+/// (pcl::PointXYZI, as Spot's payload driver publishes): the layout, and the ROS adapter's
+/// azimuth timing (no time or ring field) against the true point times.
+class VelodyneWithoutTime : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(VelodyneWithoutTime, LayoutAndAzimuthTimingOfTheRosAdapter) {
+  const fs::path dir = tempDir("xyz_" + GetParam());
+  const Recording rec = simulate(shortConfig("velodyne_vlp16"));
+  BagOptions o;
+  o.cloud_fields = GetParam();
+  const BagDescription d = writeBag((dir / "data.bag").string(), rec, o);
+  EXPECT_EQ(d.time_field, "none");
+  rosbag::Bag bag((dir / "data.bag").string(), rosbag::bagmode::Read);
+  ros1::CloudInputConfig input;  // the shipped velodyne defaults: time_field auto, lidar_kind auto
+  ros1::CloudAdapter adapter(input);
+  size_t k = 0, points = 0;
+  double sum_error = 0.0, worst = 0.0;
+  rosbag::View clouds(bag, rosbag::TopicQuery("/velodyne_points"));
+  for (const rosbag::MessageInstance& m : clouds) {
+    const auto cloud = m.instantiate<sensor_msgs::PointCloud2>();
+    ASSERT_TRUE(cloud);
+    EXPECT_EQ(cloud->point_step, GetParam() == "xyz" ? 16u : 32u);
+    EXPECT_EQ(cloud->fields.size(), GetParam() == "xyz" ? 3u : 4u);
+    EXPECT_EQ(field(*cloud, "time"), nullptr);
+    EXPECT_EQ(field(*cloud, "ring"), nullptr);
+    const ros1::CloudResult r = adapter.convert(*cloud);
+    ASSERT_TRUE(r.ok) << r.error;
+    EXPECT_EQ(r.decision.mode, ros1::CloudTimeDecision::Mode::kAzimuth) << r.decision.summary();
+    const core::Scan& truth = rec.scans[k++];
+    ASSERT_EQ(r.scan.points.size(), truth.points.size());
+    for (size_t i = 0; i < truth.points.size(); ++i) {
+      EXPECT_EQ(r.scan.points[i].p_lidar, truth.points[i].p_lidar);
+      const double e = std::abs(r.scan.points[i].t - truth.points[i].t);
+      sum_error += e;
+      worst = std::max(worst, e);
+    }
+    points += truth.points.size();
+  }
+  EXPECT_EQ(k, rec.scans.size());
+  const double mean = sum_error / std::max<size_t>(1, points);
+  std::printf("%s: azimuth timing vs truth: mean %.1f ns, worst %.1f ns over %zu points\n",
+              GetParam().c_str(), mean * 1e9, worst * 1e9, points);
+  // The points lie on the nominal beam directions, whose azimuth is linear in the firing time:
+  // the azimuth timing is exact up to float32 coordinates (measured: 1.5 ns mean, 5.4 ns worst).
+  EXPECT_LT(mean, 3e-9);
+  EXPECT_LT(worst, 11e-9);
+  bag.close();
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Fields, VelodyneWithoutTime, ::testing::Values("xyz", "xyzi"));
 
 TEST(BagWriter, OpensWithPythonRosbag) {
   const fs::path dir = tempDir("python");
@@ -324,6 +386,8 @@ TEST(BagWriter, OpensWithPythonRosbag) {
   fs::remove_all(dir);
 }
 
+std::string text(const fs::path& p) { return bytes(p); }
+
 TEST(RecordingFiles, OdometryYamlLoadsWithTheParameterLoader) {
   const fs::path dir = tempDir("yaml");
   SimConfig c = shortConfig("livox_avia");
@@ -346,15 +410,56 @@ TEST(RecordingFiles, OdometryYamlLoadsWithTheParameterLoader) {
   EXPECT_EQ(input.lidar_topic, "/livox/lidar");
   EXPECT_EQ(pipeline.imu.accel_unit, "g");
   EXPECT_EQ(pipeline.imu.gyro_range_rad_s, c.gyro_range_rad_s);
-  EXPECT_EQ(pipeline.lidar.time_offset_s, -0.002);
-  EXPECT_EQ(pipeline.lidar.p_imu_lidar(), rec.p_imu_lidar);
-  EXPECT_LT((pipeline.lidar.R_imu_lidar() - rec.q_imu_lidar.toRotationMatrix()).norm(), 1e-15);
-  // meta.yaml is valid YAML for PyYAML (what rosparam and scripts use).
+  // The user gets the NOMINAL extrinsic, not the true one, and no time offset.
+  EXPECT_EQ(pipeline.lidar.time_offset_s, core::PipelineConfig().lidar.time_offset_s);
+  EXPECT_EQ(pipeline.lidar.p_imu_lidar(), rec.p_imu_lidar_nominal);
+  EXPECT_LT((pipeline.lidar.R_imu_lidar() - rec.q_imu_lidar_nominal.toRotationMatrix()).norm(),
+            1e-15);
+  EXPECT_GT((pipeline.lidar.p_imu_lidar() - rec.p_imu_lidar).norm(), 0.009);
+  // meta.yaml is valid YAML for PyYAML (what rosparam and scripts use) and has the truth.
   const std::string cmd =
-      "/usr/bin/python3 -c \"import yaml,sys; m=yaml.safe_load(open(sys.argv[1]));"
-      " assert m['imu']['accel_unit']=='g' and m['seed']==1, m\" " +
+      "/usr/bin/python3 -c \"import yaml,sys; m=yaml.safe_load(open(sys.argv[1])); t=m['truth'];"
+      " assert m['imu']['accel_unit']=='g' and m['seed']==1, m;"
+      " assert t['lidar_time_offset']==0.002 and t['imu']['preset']=='handheld', t;"
+      " assert abs(t['extrinsic_error']['rotation_deg']-0.5)<1e-9, t;"
+      " assert t['imu']['measured_per_sample_std']['standing']['gyro']>0.004, t;"
+      " assert len(t['lidar']['beam_elevation_error_deg'])==6, t\" " +
       (dir / "meta.yaml").string();
   EXPECT_EQ(std::system(cmd.c_str()), 0);
+  fs::remove_all(dir);
+}
+
+// pointwise_lio.yaml holds only what a user knows: none of the truth's keys or values.
+TEST(RecordingFiles, OdometryYamlCarriesNoTruth) {
+  const fs::path dir = tempDir("no_truth");
+  SimConfig c = shortConfig("velodyne_vlp16");
+  c.trajectory = "legged";
+  c.imu_mount = "upside_down_yaw90";
+  c.lidar_enabled = false;
+  const Recording rec = simulate(c);
+  BagOptions xyz;
+  xyz.cloud_fields = "xyz";
+  writeOdometryYaml((dir / "pointwise_lio.yaml").string(), rec, describeBag(rec, xyz));
+  writeMetaYaml((dir / "meta.yaml").string(), rec, describeBag(rec, xyz));
+  const std::string yaml = text(dir / "pointwise_lio.yaml");
+  for (const char* key : {"noise", "bias", "walk", "time_offset", "vibration", "density",
+                          "scale", "misalignment", "mount", "truth", "drift"}) {
+    EXPECT_EQ(yaml.find(key), std::string::npos) << key << " in\n" << yaml;
+  }
+  EXPECT_NE(yaml.find("time_field: none"), std::string::npos) << yaml;
+  ros1::ParamTree tree;
+  tree.mergeYamlFile((dir / "pointwise_lio.yaml").string());
+  core::PipelineConfig pipeline;
+  ros1::loadParams(tree, pipeline);
+  const double angle = Eigen::AngleAxisd(rec.q_imu_lidar.toRotationMatrix().transpose() *
+                                         pipeline.lidar.R_imu_lidar()).angle();
+  EXPECT_NEAR(angle * 180.0 / M_PI, 0.5, 1e-6) << "the nominal rotation is 0.5 deg off";
+  EXPECT_NEAR((pipeline.lidar.p_imu_lidar() - rec.p_imu_lidar).norm(), 0.01, 1e-9);
+  // The true extrinsic includes the mount: R_imu_lidar = R_body_imu^T R_body_lidar.
+  EXPECT_LT((rec.q_imu_lidar.toRotationMatrix() -
+             rec.imu_truth.R_body_imu.transpose() * rec.lidar.R_imu_lidar).norm(), 1e-12);
+  // The IMU messages carry no noise either: their covariances are "unknown" (zeros).
+  EXPECT_NE(text(dir / "meta.yaml").find("upside_down_yaw90"), std::string::npos);
   fs::remove_all(dir);
 }
 
