@@ -73,6 +73,12 @@ void validateImuModel(const ImuErrorModel& m) {
     throw std::invalid_argument("vibration: unknown kind '" + v.kind +
                                 "' (none, handheld, legged, rotor, engine)");
   }
+  const double rms_sum = v.gyro_standing_rms + v.gyro_moving_rms + v.accel_standing_rms +
+                        v.accel_moving_rms;
+  if (v.kind == "none" && rms_sum > 0.0) {
+    throw std::invalid_argument("vibration: kind none with a nonzero rms; give a kind "
+                                "(handheld, legged, rotor, engine)");
+  }
   requireNonNegative({{"vibration_gyro", v.gyro_standing_rms},
                       {"vibration_accel", v.accel_standing_rms}});
   require(v.gyro_moving_rms >= v.gyro_standing_rms, "vibration_gyro",

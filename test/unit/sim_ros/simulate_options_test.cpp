@@ -92,6 +92,7 @@ TEST(SimulateOptions, ErrorsNameTheOption) {
       {{"--imu-mount", "sideways"}, "--imu-mount"},
       {{"--imu-mount", "1,2"}, "--imu-mount"},
       {{"--vibration", "earthquake"}, "--vibration"},
+      {{"--imu-preset", "quiet", "--vibration-gyro", "0.05"}, "--vibration"},
       {{"--vibration-accel", "0.5,0.2"}, "--vibration-accel"},
       {{"--clutter", "1.5"}, "--clutter"},
       {{"--beam-error", "x"}, "--beam-error"},
