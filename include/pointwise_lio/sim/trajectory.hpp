@@ -49,6 +49,8 @@ struct TimeWarp {
   Eigen::Vector3d evaluate(double t) const;
 };
 
+/// The motion of the body. Its frame is the IMU frame unless SimConfig::imu_mount turns the IMU
+/// on the body (then the IMU's pose is q_world_imu * R_body_imu; the names keep "imu").
 struct TrajectorySample {
   double t = 0.0;  ///< s since the start of the trajectory
   Eigen::Quaterniond q_world_imu = Eigen::Quaterniond::Identity();
