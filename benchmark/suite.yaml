@@ -5,14 +5,21 @@
 # scripts/run_bag with `config:` (a file in config/) followed by the recording's own
 # pointwise_lio.yaml, plus `set:` overrides. Runs that name the same options share a recording.
 #
-# `peers:` are figures QUOTED from issue 4 (the peers' ROS nodes at 1x playback on this 2-core
-# machine, measured by whoever filed the issue, not by this script). `target:` is what we promise
-# against them (issue 4): ATE <= error_ratio x the best peer, CPU-s per data-s <= cpu_ratio x the
-# cheapest peer, replay >= min_real_time_factor, and on the saturating run a tracked trajectory.
-# `quick_duration` (s) replaces the duration under --quick.
+# `seeds: [1, 2, 3]` (optional) replaces the simulate seed: one recording and one run per seed,
+# named <name>_s<seed>; the peers table gives each seed and the mean over the seeds.
+#
+# The peers (Point-LIO, FAST-LIO2, DLIO) are not quoted here: `scripts/benchmark --peers-ws WS`
+# runs each one built in WS beside ours on the same recordings (docs/BENCHMARK.md, "Ours beside
+# the peers"). `targets:` is what we promise against them, measured in the same invocation: our
+# ATE <= error_ratio x the best peer's on the mean over the seeds (error_ratio_per_seed per seed),
+# our live CPU-s per data-s <= cpu_ratio x the cheapest peer's that kept track; and our own:
+# replay >= min_real_time_factor, and on the saturating run a tracked trajectory (`target:`).
+# `comparison_only` runs get no peer columns. `quick_duration` (s) replaces the duration under
+# --quick.
 
 targets:
-  error_ratio: 0.7            # our ATE RMSE / best peer ATE RMSE
+  error_ratio: 0.7            # our ATE RMSE / best peer ATE RMSE, mean over the seeds
+  error_ratio_per_seed: 1.0   # the same on every seed
   cpu_ratio: 0.5              # our CPU-s per data-s / cheapest peer's
   min_real_time_factor: 10.0  # data seconds per CPU second of the replay
 
@@ -23,15 +30,12 @@ runs:
                duration: 60, seed: 1}
     config: ouster_os1
     quick_duration: 15
-    peers: {best_ate_m: 0.011, best_ate_by: Point-LIO, cheapest_cpu_s_per_s: 0.37,
-            cheapest_scan_ms: 37, rss_mb: "150-220"}
 
   - name: spot_vlp16_legged
     title: 60 s Spot-like legged VLP-16 + VectorNav, warehouse
     simulate: {scene: warehouse, trajectory: legged, lidar: velodyne_vlp16, duration: 60, seed: 1}
     config: spot_vlp16_vectornav
     quick_duration: 15
-    peers: {best_ate_m: 0.010, cheapest_cpu_s_per_s: 0.29}
 
   - name: avia_drone
     title: 40 s Livox Avia drone flight (accel in g), campus
@@ -39,7 +43,6 @@ runs:
                duration: 40, seed: 1}
     config: livox_avia
     quick_duration: 15
-    peers: {best_ate_m: 0.07, cheapest_cpu_s_per_s: 0.33}
 
   - name: avia_aggressive
     title: 30 s Avia, spins to 60 rad/s, gyro clipped at 35 rad/s, accel in g
@@ -47,7 +50,6 @@ runs:
                gyro_range: 35, duration: 30, seed: 1}
     config: livox_avia
     quick_duration: 15
-    peers: {lost_track: true, ate_range_m: "2.7-81"}
     target: {tracked_ate_m: 0.25}   # the bound test/regression/aggressive_test.cpp asserts
 
   - name: avia_aggressive_nocheck

@@ -8,6 +8,8 @@ import time
 
 from . import document, loops, plots, report, runner
 from .figures import run_figures
+from .peer_bench import PeerBench
+from .peers import by_keys
 from .limits import limits_text, long_text
 from .profile import flat_profile
 from .suite import SuiteError, load_suite, select_loop_runs, select_runs
@@ -39,6 +41,15 @@ def parse_args(argv, root):
     p.add_argument("--loop-section-only", action="store_true",
                    help="run only the loop-closure runs (suite 'loop_closure:', the back-end "
                    "off and on) and rewrite only the loop-closure section of BENCHMARK.md")
+    p.add_argument("--peers-ws", metavar="WS", default=os.environ.get("PWLIO_PEERS_WS"),
+                   help="catkin workspace where the peers (Point-LIO, FAST-LIO2, DLIO) are built "
+                   "(default $PWLIO_PEERS_WS); a peer not built there is reported 'not found'")
+    p.add_argument("--peers", metavar="NAME[,NAME]", default="point_lio,fast_lio,dlio",
+                   help="the peers to run beside ours")
+    p.add_argument("--peer-rate", type=float, default=1.0, metavar="R",
+                   help="rosbag play rate of the live runs (documented figures: 1)")
+    p.add_argument("--no-peers", action="store_true",
+                   help="neither the peers nor our live run: run_bag only")
     return p.parse_args(argv)
 
 
@@ -46,7 +57,7 @@ def log(text):
     print(text, flush=True)
 
 
-def run_one(root, args, run, recordings):
+def run_one(root, args, run, recordings, bench=None):
     folder, meta, generation = runner.ensure_recording(root, args.cache, run["simulate"], log)
     info = {"folder": folder, "generation": generation or runner.generation_cost(folder),
             "bag_mb": os.path.getsize(os.path.join(folder, "data.bag")) / 1e6}
@@ -65,6 +76,8 @@ def run_one(root, args, run, recordings):
     with open(os.path.join(output, "proc_samples.json"), "w", encoding="utf-8") as f:
         json.dump({"columns": ["wall_s", "vmrss_mb", "cpu_s", "bag_offset", "vmhwm_mb"],
                    "samples": samples}, f)
+    if bench is not None:
+        bench.run(run, folder, fig, output, os.path.join(output, "live"))
     return fig, series
 
 
@@ -85,11 +98,20 @@ def main(argv, root):
         print("error: {}".format(e), file=sys.stderr)
         return 2
     command = "scripts/benchmark " + " ".join(shlex.quote(a) for a in argv)
+    bench = None
+    if not args.no_peers and not args.long_section_only and not args.loop_section_only:
+        try:
+            bench = PeerBench(root, os.environ["PWLIO_WS"], args.peers_ws,
+                              by_keys(args.peers.split(",")), args.peer_rate, True,
+                              args.reuse_runs, log)
+        except ValueError as e:
+            print("error: --peers: {}".format(e), file=sys.stderr)
+            return 2
     results, recordings, start = [], [], time.monotonic()
     for run in runs:
         log("[{}] {}".format(run["name"], run.get("title", "")))
         try:
-            results.append(run_one(root, args, run, recordings))
+            results.append(run_one(root, args, run, recordings, bench))
         except (runner.RunError, OSError, KeyError) as e:
             print("error: run {} failed: {}".format(run["name"], e), file=sys.stderr)
             return 1
@@ -112,6 +134,9 @@ def main(argv, root):
     long_results = [r for r in results if r[0]["name"].startswith("long")]
     if results:
         print("\n" + report.text_table(results))
+    if bench is not None and bench.cases:
+        print("\nOurs beside the peers (ATE m / CPU-s/s / peak RSS MB / kept track):\n" +
+              bench.text_table(suite["targets"]))
     if loop_figs:
         print("\n" + loop_text)
     profile = None
@@ -147,6 +172,8 @@ def main(argv, root):
     ctx = {"command": command, "results": main_results, "all_results": results,
            "runs": runs, "targets": suite["targets"], "recordings": recordings,
            "profile": profile, "plots": plot_sets,
+           "peers_text": bench.section(suite["targets"], args.docs) if bench and bench.cases
+           else None,
            "limits_text": limits_text(main_results, profile), "loop_text": loop_text,
            "long_text": long_text(long_results, recordings)}
     path = os.path.join(args.docs, "BENCHMARK.md")

@@ -11,7 +11,10 @@ SAMPLE_PERIOD_S = 0.5
 CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
 RECORDER = os.path.join(os.path.dirname(os.path.abspath(__file__)), "odom_recorder.py")
 START_TIMEOUT_S = 60.0   # the node must subscribe to both topics within this
-SETTLE_S = 3.0           # after the bag ends, for the node to finish its queued scans
+SETTLE_S = 2.0           # after the bag ends, at least this long for the queued scans
+IDLE_CPU_S = 0.05        # ... and until the node used less than this CPU over IDLE_WINDOW_S
+IDLE_WINDOW_S = 1.0
+SETTLE_MAX_S = 120.0     # (a node that fell behind on a loaded machine catches up)
 STOP_TIMEOUT_S = 20.0
 
 
@@ -82,7 +85,8 @@ class ProcessSampler:
     """Per-pid last CPU s and peak VmHWM of the descendants of a launcher (roslaunch), excluding
     the launcher and any process whose command name is in `exclude` (Python tooling)."""
 
-    def __init__(self, launcher_pid, exclude=("roslaunch", "python3", "rosmaster", "rosout")):
+    def __init__(self, launcher_pid,
+                 exclude=("roslaunch", "python3", "rosmaster", "rosout", "rosversion")):
         self.launcher, self.exclude = launcher_pid, exclude
         self.cpu, self.hwm, self.names = {}, {}, {}
 
@@ -148,6 +152,20 @@ def _wait_master(env, proc, timeout=30.0):
     raise LiveError("roscore did not answer within {:.0f} s".format(timeout))
 
 
+def _settle(sampler, node):
+    """Waits after the replay until the node is idle (it may still be working off its queue)."""
+    start = time.monotonic()
+    history = []
+    while node.poll() is None and time.monotonic() - start < SETTLE_MAX_S:
+        sampler.sample()
+        now = time.monotonic()
+        history.append((now, sampler.totals()["cpu_s"]))
+        old = [c for t, c in history if t <= now - IDLE_WINDOW_S]
+        if now - start >= SETTLE_S and old and history[-1][1] - old[-1] < IDLE_CPU_S:
+            return
+        time.sleep(SAMPLE_PERIOD_S / 2)
+
+
 def run_live(launch_args, env, bag, topics, odom_topic, output, rate=1.0, log=print):
     """One live run. launch_args: roslaunch arguments (a launch file path, or package + file and
     args). Records odom_topic to <output>/odometry_raw.tum. Returns a dict of figures of the
@@ -192,11 +210,7 @@ def run_live(launch_args, env, bag, topics, odom_topic, output, rate=1.0, log=pr
                 break
             time.sleep(SAMPLE_PERIOD_S)
         result["bag_wall_s"] = time.monotonic() - t0
-        settle_end = time.monotonic() + SETTLE_S
-        while time.monotonic() < settle_end and node.poll() is None:
-            sampler.sample()
-            time.sleep(SAMPLE_PERIOD_S)
-        sampler.sample()
+        _settle(sampler, node)
         _stop(node)
         result.update(sampler.totals())
         result["wall_s"] = time.monotonic() - t0

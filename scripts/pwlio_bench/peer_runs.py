@@ -98,15 +98,16 @@ def run_ours_live(root, ws, recording, config, output, rate, log):
     return _finish(col, recording, traj, setup, None, output)
 
 
-def ours_bag_column(fig, recording):
-    """Our run_bag figures (figures.run_figures) in the column format, with kept track."""
+def ours_bag_column(fig, recording, output):
+    """Our run_bag figures (figures.run_figures) in the column format, with kept track;
+    output: the run_bag output folder (its trajectory.tum gives the coverage)."""
     setup = sensor.load(recording)
     col = {"peer": "ours (run_bag)", "status": "ok", "ate_rmse_m": fig.get("ate_rmse_m"),
            "ate_max_m": fig.get("ate_max_m"), "cpu_s_per_s": fig.get("cpu_s_per_s"),
            "peak_rss_mb": fig.get("peak_rss_mb"), "odom_hz": fig.get("odom_hz"),
            "finite": fig.get("ate_rmse_m") is not None}
-    traj = fig.get("_trajectory_path")
-    if traj and os.path.exists(traj):
+    traj = os.path.join(output, "trajectory.tum")
+    if os.path.exists(traj):
         extra = tracking.odometry_figures(os.path.join(recording, "ground_truth.tum"), traj,
                                           setup.duration_s)
         col["coverage"], col["finite"] = extra["coverage"], extra["finite"]

@@ -49,19 +49,18 @@ def md_table(head, rows):
 
 
 def verdict_section(results, runs, targets):
-    lines = ["| run | peers (quoted from issue 4, not measured here) | figure | ours | target "
-             "| met |", "|---|---|---|---|---|---|"]
+    """Our own targets per run (replay speed; tracked through saturation where the suite
+    asks); the ratios to the peers are in the peers table."""
+    lines = ["| run | figure | ours | target | met |", "|---|---|---|---|---|"]
     by_name = {r["name"]: r for r in runs}
     for f, _ in results:
         run = by_name[f["name"]]
-        peer = tg.peer_text(run) or "none quoted"
         checks = tg.verdicts(f, run, targets)
         if not checks:
-            lines.append("| {} | {} | - | - | comparison only | - |".format(f["name"], peer))
+            lines.append("| {} | - | - | comparison only | - |".format(f["name"]))
         for i, (what, ours, target, met) in enumerate(checks):
-            lines.append("| {} | {} | {} | {} | {} | {} |".format(
-                f["name"] if i == 0 else "", peer if i == 0 else "", what, ours, target,
-                "yes" if met else "**no**"))
+            lines.append("| {} | {} | {} | {} | {} |".format(
+                f["name"] if i == 0 else "", what, ours, target, "yes" if met else "**no**"))
     return "\n".join(lines)
 
 

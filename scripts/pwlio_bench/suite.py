@@ -26,10 +26,30 @@ def load_suite(path):
     return suite
 
 
+def expand_seeds(runs):
+    """One run per seed of a run's `seeds: [1, 2, 3]` (the simulate seed; the recording cache key
+    includes it). A run of several seeds is named <name>_s<seed>; `case` is the suite name and
+    `seed` the seed of every run (the simulate options' seed without a `seeds:` list)."""
+    out = []
+    for r in runs:
+        seeds = r.get("seeds")
+        if seeds is None:
+            out.append(dict(r, case=r["name"], seed=r["simulate"].get("seed")))
+            continue
+        if not isinstance(seeds, list) or not seeds or not all(isinstance(s, int) for s in seeds):
+            raise SuiteError("run '{}': seeds must be a non-empty list of integers, got {!r}"
+                             .format(r["name"], seeds))
+        for s in seeds:
+            name = r["name"] if len(seeds) == 1 else "{}_s{}".format(r["name"], s)
+            out.append(dict(r, name=name, case=r["name"], seed=s,
+                            simulate=dict(r["simulate"], seed=s)))
+    return out
+
+
 def select_runs(suite, only=None, quick=False, long_run=False, long_duration=None,
                 extra_names=()):
-    """The runs to execute, with --quick durations applied and the long run appended.
-    `extra_names`: names --only may also give that other selections take (loop_closure)."""
+    """The runs to execute (one per seed), with --quick durations applied and the long run
+    appended. `extra_names`: names --only may also give that other selections take."""
     runs = [dict(r) for r in suite["runs"]]
     if only:
         names = set(only.split(","))
@@ -44,8 +64,9 @@ def select_runs(suite, only=None, quick=False, long_run=False, long_duration=Non
     if quick:
         for r in runs:
             r["simulate"] = dict(r["simulate"], duration=r.get("quick_duration", 10))
+    runs = expand_seeds(runs)
     if long_run and suite.get("long"):
-        r = dict(suite["long"], long=True)
+        r = dict(suite["long"], long=True, case=suite["long"]["name"])
         if long_duration:  # 600.0 and 600 name the same recording
             duration = int(long_duration) if float(long_duration).is_integer() else long_duration
             r["simulate"] = dict(r["simulate"], duration=duration)

@@ -11,7 +11,7 @@ import unittest
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from pwlio_bench import compare, tracking  # noqa: E402
+from pwlio_bench import compare, suite, tracking  # noqa: E402
 from pwlio_eval import Trajectory, rot_to_quat  # noqa: E402
 
 TARGETS = {"error_ratio": 0.7, "error_ratio_per_seed": 1.0, "cpu_ratio": 0.5}
@@ -146,6 +146,27 @@ class RatioTest(unittest.TestCase):
         self.assertIn("0.50 (FAST-LIO2)", lines[2])
         self.assertEqual(compare.statuses([("a", [(1, one)])], peers),
                          ["- `a` seed 1: Point-LIO: not found: no package"])
+
+
+class SeedsTest(unittest.TestCase):
+    SUITE = {"runs": [{"name": "a", "config": "c", "simulate": {"lidar": "x", "seed": 1}},
+                      {"name": "b", "config": "c", "seeds": [1, 2, 3], "quick_duration": 5,
+                       "simulate": {"lidar": "x", "duration": 60, "seed": 9}}]}
+
+    def test_one_run_per_seed_and_the_seed_in_the_cache_key(self):
+        runs = suite.select_runs(self.SUITE, quick=True)
+        self.assertEqual([(r["name"], r["case"], r["seed"]) for r in runs],
+                         [("a", "a", 1), ("b_s1", "b", 1), ("b_s2", "b", 2), ("b_s3", "b", 3)])
+        self.assertEqual(runs[2]["simulate"], {"lidar": "x", "duration": 5, "seed": 2})
+        keys = {suite.recording_key(r["simulate"]) for r in runs[1:]}
+        self.assertEqual(len(keys), 3)
+        self.assertEqual([r["name"] for r in suite.select_runs(self.SUITE, only="b")],
+                         ["b_s1", "b_s2", "b_s3"])
+
+    def test_bad_seeds(self):
+        bad = {"runs": [{"name": "b", "config": "c", "seeds": [], "simulate": {}}]}
+        with self.assertRaisesRegex(suite.SuiteError, "run 'b': seeds"):
+            suite.select_runs(bad)
 
 
 if __name__ == "__main__":

@@ -73,12 +73,12 @@ class TargetsTest(unittest.TestCase):
         return {"ate_rmse_m": ate, "cpu_s_per_s": cpu_s_per_s, "rtf_cpu": rtf,
                 "saturated_gyro": saturated}
 
-    def test_error_cpu_and_speed_targets(self):
-        run = {"peers": {"best_ate_m": 0.01, "cheapest_cpu_s_per_s": 0.4}}
-        good = targets.verdicts(self.fig(0.006, 0.1, 12.0), run, TARGETS)
+    def test_speed_target(self):
+        # The peers' ratios are measured beside ours (compare.py, test_compare.py).
+        good = targets.verdicts(self.fig(0.006, 0.1, 12.0), {}, TARGETS)
         self.assertEqual(targets.summary(good), "met")
-        bad = targets.verdicts(self.fig(0.008, 0.25, 9.0), run, TARGETS)
-        self.assertEqual([v[3] for v in bad], [False, False, False])
+        bad = targets.verdicts(self.fig(0.008, 0.25, 9.0), {}, TARGETS)
+        self.assertEqual([v[3] for v in bad], [False])
 
     def test_saturation_target_needs_clipped_samples(self):
         run = {"target": {"tracked_ate_m": 0.25}}
