@@ -44,7 +44,7 @@ class PeerBench:
                 os.path.join(output, "ours_live"),
                 lambda: peer_runs.run_ours_live(self.root, self.ours_ws, folder, run["config"],
                                                 os.path.join(output, "ours_live"), self.rate,
-                                                self.log))
+                                                self.log, run.get("set", [])))
             self._log_col("ours live", cols["ours_live"])
         if folder not in self.by_recording:
             done = {}

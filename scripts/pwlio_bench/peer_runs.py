@@ -11,7 +11,8 @@ from .peers import Installed, Unsupported
 
 def _finish(col, recording, traj_path, setup, T_imu_body, output):
     fig = tracking.odometry_figures(os.path.join(recording, "ground_truth.tum"), traj_path,
-                                    setup.duration_s, T_imu_body)
+                                    setup.duration_s, T_imu_body,
+                                    (setup.start_time_s, setup.start_time_s + setup.duration_s))
     col.update(fig)
     if col.get("cpu_s") is not None and setup.duration_s > 0:
         col["cpu_s_per_s"] = col["cpu_s"] / setup.duration_s
@@ -72,7 +73,28 @@ def run_peer(peer, ws, recording, output, rate, log):
                    peer.T_imu_body, output)
 
 
-def run_ours_live(root, ws, recording, config, output, rate, log):
+def extra_params(recording, overrides, output):
+    """The recording's pointwise_lio.yaml, with the run's `set:` overrides ('a/b=value') when it
+    has any (then written to <output>/extra_params.yaml): the launch's extra_params file."""
+    path = os.path.join(recording, "pointwise_lio.yaml")
+    if not overrides:
+        return path
+    with open(path, "r", encoding="utf-8") as f:
+        params = yaml.safe_load(f) or {}
+    for item in overrides:
+        key, _, value = item.partition("=")
+        node = params
+        parts = key.strip().split("/")
+        for k in parts[:-1]:
+            node = node.setdefault(k, {})
+        node[parts[-1]] = yaml.safe_load(value)
+    out = os.path.join(output, "extra_params.yaml")
+    with open(out, "w", encoding="utf-8") as f:
+        yaml.safe_dump(params, f, sort_keys=False)
+    return out
+
+
+def run_ours_live(root, ws, recording, config, output, rate, log, overrides=()):
     """Our node through `roslaunch pointwise_lio <config>.launch` + rosbag play; its own
     trajectory.tum (the IMU frame, every estimate; saved on shutdown) is evaluated."""
     col = {"peer": "ours (live)", "status": "ok"}
@@ -82,7 +104,7 @@ def run_ours_live(root, ws, recording, config, output, rate, log):
     if os.path.exists(traj):
         os.remove(traj)
     args = ["pointwise_lio", "{}.launch".format(config), "use_sim_time:=true",
-            "extra_params:={}".format(os.path.join(recording, "pointwise_lio.yaml")),
+            "extra_params:={}".format(extra_params(recording, overrides, output)),
             "output_dir:={}".format(output)]
     log("  ours live: roslaunch {} ({}x)".format(" ".join(args), rate))
     env = live.workspace_env(ws)

@@ -44,6 +44,7 @@ class SensorSetup:
     p_imu_lidar: list = field(default_factory=lambda: [0.0, 0.0, 0.0])
     R_imu_lidar: list = field(default_factory=lambda: [[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]])
     duration_s: float = 0.0
+    start_time_s: float = 0.0           # data time of the recording's first message
     lidar_time_offset_s: float = 0.0    # the nominal one of pointwise_lio.yaml (lidar/time_offset)
 
     @property
@@ -131,6 +132,7 @@ def from_dicts(meta, odom, where="recording"):
         p_imu_lidar=[round(float(x), 9) for x in _need(lidar, "extrinsic_translation", o)],
         R_imu_lidar=_rows(_need(lidar, "extrinsic_rotation", o), o),
         duration_s=float(meta.get("duration", 0.0)),
+        start_time_s=float(meta.get("start_time", 0.0)),
         lidar_time_offset_s=float(lidar.get("time_offset", 0.0)))
 
 

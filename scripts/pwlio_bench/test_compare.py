@@ -78,6 +78,12 @@ class KeptTrackTest(unittest.TestCase):
             self.assertFalse(tracking.kept_track(lost)[0])
             self.assertEqual(tracking.odometry_figures(gt, os.path.join(d, "none.tum"),
                                                        20.0)["eval_error"][:2], "no")
+            write_tum(est, np.concatenate([[0.0, 0.0], t + 100.0]),
+                      np.concatenate([[[0, 0, 0], [0, 0, 0]], p]), [np.eye(3)] * 2 + rots)
+            write_tum(gt, t + 100.0, p, rots)
+            placeholder = tracking.odometry_figures(gt, est, 20.0, time_range=(100.0, 120.0))
+            self.assertEqual(placeholder["outside"], 2)
+            self.assertAlmostEqual(placeholder["odom_hz"], 200 / 19.9, places=3)
 
 
 class FrameTest(unittest.TestCase):

@@ -12,7 +12,7 @@ import unittest
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from pwlio_bench import peers, sensor  # noqa: E402
+from pwlio_bench import peer_runs, peers, sensor  # noqa: E402
 
 LAYOUTS = {
     "velodyne": ("velodyne_vlp16", "sensor_msgs/PointCloud2", "time",
@@ -259,6 +259,22 @@ class LaunchParamsTest(unittest.TestCase):
                          ["DLIO", "Point-LIO"])
         with self.assertRaisesRegex(ValueError, "unknown peer"):
             peers.by_keys(["loam"])
+
+
+class OursLiveParamsTest(unittest.TestCase):
+    def test_set_overrides_go_into_a_copy_of_the_recordings_yaml(self):
+        import yaml
+        with tempfile.TemporaryDirectory() as rec, tempfile.TemporaryDirectory() as out:
+            with open(os.path.join(rec, "pointwise_lio.yaml"), "w") as f:
+                yaml.safe_dump({"imu": {"accel_unit": "g", "saturation_check": True}}, f)
+            same = peer_runs.extra_params(rec, [], out)
+            self.assertEqual(same, os.path.join(rec, "pointwise_lio.yaml"))
+            path = peer_runs.extra_params(rec, ["imu/saturation_check=false",
+                                                "backend/enable=true"], out)
+            with open(path) as f:
+                p = yaml.safe_load(f)
+            self.assertEqual(p, {"imu": {"accel_unit": "g", "saturation_check": False},
+                                 "backend": {"enable": True}})
 
 
 if __name__ == "__main__":

@@ -84,8 +84,10 @@ def _finite_rows(path):
     return Trajectory(a[:, 0], a[:, 1:4], a[:, 4:8]), bool(ok.all())
 
 
-def odometry_figures(gt_path, est_path, duration_s, T_imu_body=None):
-    """ATE (SE(3)-aligned, pwlio_eval.evaluate), coverage, finiteness, odometry rate."""
+def odometry_figures(gt_path, est_path, duration_s, T_imu_body=None, time_range=None):
+    """ATE (SE(3)-aligned, pwlio_eval.evaluate), coverage, finiteness, odometry rate.
+    time_range: (first, last) data time; poses stamped outside it (+-1 s) are left out (a node
+    may publish placeholder poses stamped 0 before its first scan) and counted in 'outside'."""
     fig = {"ate_rmse_m": None, "ate_max_m": None, "coverage": 0.0, "finite": True,
            "odom_hz": None, "poses": 0, "eval_error": None}
     try:
@@ -97,6 +99,13 @@ def odometry_figures(gt_path, est_path, duration_s, T_imu_body=None):
     if est is None or len(est) < 3:
         fig["eval_error"] = "fewer than 3 finite poses"
         return fig
+    if time_range is not None:
+        inside = (est.stamps >= time_range[0] - 1.0) & (est.stamps <= time_range[1] + 1.0)
+        fig["outside"] = int(len(est) - inside.sum())
+        if inside.sum() < 3:
+            fig["eval_error"] = "fewer than 3 poses inside the data time"
+            return fig
+        est = est.subset(np.nonzero(inside)[0])
     est = to_imu_frame(est, T_imu_body)
     fig["poses"] = len(est)
     span = float(est.stamps.max() - est.stamps.min())
