@@ -11,10 +11,10 @@ SAMPLE_PERIOD_S = 0.5
 CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
 RECORDER = os.path.join(os.path.dirname(os.path.abspath(__file__)), "odom_recorder.py")
 START_TIMEOUT_S = 60.0   # the node must subscribe to both topics within this
-SETTLE_S = 2.0           # after the bag ends, at least this long for the queued scans
-IDLE_CPU_S = 0.05        # ... and until the node used less than this CPU over IDLE_WINDOW_S
-IDLE_WINDOW_S = 1.0
-SETTLE_MAX_S = 120.0     # (a node that fell behind on a loaded machine catches up)
+SETTLE_S = 2.0           # after the bag ends, at least this long for the queued scans,
+IDLE_WINDOW_S = 1.0      # and until no odometry arrived for this long
+SETTLE_MAX_S = 120.0     # (a node that fell behind on a loaded machine catches up; a busy-
+                         # polling node such as FAST-LIO's 5 kHz loop is never CPU-idle)
 STOP_TIMEOUT_S = 20.0
 
 
@@ -152,16 +152,18 @@ def _wait_master(env, proc, timeout=30.0):
     raise LiveError("roscore did not answer within {:.0f} s".format(timeout))
 
 
-def _settle(sampler, node):
-    """Waits after the replay until the node is idle (it may still be working off its queue)."""
-    start = time.monotonic()
-    history = []
+def _settle(sampler, node, odom_path):
+    """Waits after the replay until the node has published its last odometry (it may still be
+    working off its queue): no new odometry for IDLE_WINDOW_S, at least SETTLE_S."""
+    start = last_change = time.monotonic()
+    size = -1
     while node.poll() is None and time.monotonic() - start < SETTLE_MAX_S:
         sampler.sample()
         now = time.monotonic()
-        history.append((now, sampler.totals()["cpu_s"]))
-        old = [c for t, c in history if t <= now - IDLE_WINDOW_S]
-        if now - start >= SETTLE_S and old and history[-1][1] - old[-1] < IDLE_CPU_S:
+        new = os.path.getsize(odom_path) if os.path.exists(odom_path) else 0
+        if new != size:
+            size, last_change = new, now
+        if now - start >= SETTLE_S and now - last_change >= IDLE_WINDOW_S:
             return
         time.sleep(SAMPLE_PERIOD_S / 2)
 
@@ -210,7 +212,7 @@ def run_live(launch_args, env, bag, topics, odom_topic, output, rate=1.0, log=pr
                 break
             time.sleep(SAMPLE_PERIOD_S)
         result["bag_wall_s"] = time.monotonic() - t0
-        _settle(sampler, node)
+        _settle(sampler, node, os.path.join(output, "odometry_raw.tum"))
         _stop(node)
         result.update(sampler.totals())
         result["wall_s"] = time.monotonic() - t0
