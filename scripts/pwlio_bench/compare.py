@@ -49,7 +49,8 @@ def seed_row(cols, peer_keys, targets):
     best_key, best_ate = best_peer(peers, "ate_rmse_m")
     cheap_key, cheap_cpu = best_peer(peers, "cpu_s_per_s")
     ours_bag, ours_live = cols.get("ours_bag") or {}, cols.get("ours_live") or {}
-    row = {"best_peer": best_key, "best_ate_m": best_ate,
+    row = {"peers_ran": sum(1 for c in peers.values() if _ok(c)),
+           "best_peer": best_key, "best_ate_m": best_ate,
            "cheapest_peer": cheap_key, "cheapest_cpu": cheap_cpu,
            "ate_ratio": ratio(ours_bag.get("ate_rmse_m"), best_ate),
            "cpu_ratio": ratio(ours_live.get("cpu_s_per_s"), cheap_cpu)}
@@ -79,6 +80,8 @@ def verdict(row, ours_kept, max_ate_ratio, max_cpu_ratio):
     missed = []
     if not ours_kept:
         missed.append("ours lost track")
+    if not row.get("peers_ran", 1):
+        return "no peer ran; " + ("ours kept track" if ours_kept else "ours lost track")
     if row["best_ate_m"] is None and row["cheapest_cpu"] is None:
         return "no peer kept track; " + ("ours kept track" if ours_kept else "ours lost track")
     if row["ate_ratio"] is None or row["ate_ratio"] > max_ate_ratio:

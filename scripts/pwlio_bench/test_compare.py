@@ -126,6 +126,9 @@ class RatioTest(unittest.TestCase):
         row = compare.seed_row(none, self.PEERS, TARGETS)
         self.assertIsNone(row["ate_ratio"])
         self.assertEqual(row["met"], "no peer kept track; ours kept track")
+        nobody = {"ours_bag": col(0.05, 0.08), "dlio": {"status": "unsupported: CustomMsg"}}
+        self.assertEqual(compare.seed_row(nobody, self.PEERS, TARGETS)["met"],
+                         "no peer ran; ours kept track")
 
     def test_mean_row_uses_the_peer_with_the_lowest_mean(self):
         seeds = [{"ours_bag": col(0.010, 0.1), "ours_live": col(0.01, 0.1),
