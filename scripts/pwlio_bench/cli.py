@@ -41,6 +41,9 @@ def parse_args(argv, root):
     p.add_argument("--loop-section-only", action="store_true",
                    help="run only the loop-closure runs (suite 'loop_closure:', the back-end "
                    "off and on) and rewrite only the loop-closure section of BENCHMARK.md")
+    p.add_argument("--peers-section-only", action="store_true",
+                   help="run the main runs with the peers and rewrite only the peers section "
+                   "of BENCHMARK.md (and its targets table), not the other sections")
     p.add_argument("--peers-ws", metavar="WS", default=os.environ.get("PWLIO_PEERS_WS"),
                    help="catkin workspace where the peers (Point-LIO, FAST-LIO2, DLIO) are built "
                    "(default $PWLIO_PEERS_WS); a peer not built there is reported 'not found'")
@@ -86,9 +89,11 @@ def main(argv, root):
     os.environ.setdefault("PWLIO_WS", os.path.join(root, ".build", "ws"))
     try:
         suite = load_suite(args.suite)
+        suite.setdefault("targets", {}).setdefault("error_ratio_per_seed", 1.0)
         if args.long_section_only:
             args.only, args.long = suite["long"]["name"], True
-        loop_runs = select_loop_runs(suite, args.only, args.quick)
+        loop_runs = [] if args.peers_section_only else select_loop_runs(
+            suite, args.only, args.quick)
         runs = [] if args.loop_section_only else select_runs(
             suite, args.only, args.quick, args.long, args.long_duration,
             extra_names={r["name"] for r in suite.get("loop_closure", [])})
@@ -154,6 +159,15 @@ def main(argv, root):
     if args.no_docs:
         return 0
     png_dir = os.path.join(args.docs, "benchmark")
+    if args.peers_section_only:
+        document.update_peers(os.path.join(args.docs, "BENCHMARK.md"), {
+            "command": command, "results": main_results, "runs": runs,
+            "targets": suite["targets"],
+            "peers_text": bench.section(suite["targets"], args.docs) if bench and bench.cases
+            else None})
+        log("\nupdated the peers section in {} ({:.0f} s)".format(
+            args.docs, time.monotonic() - start))
+        return 0
     if args.loop_section_only:
         document.update_loop(os.path.join(args.docs, "BENCHMARK.md"), command, loop_text)
         log("\nupdated the loop-closure section in {} ({:.0f} s)".format(

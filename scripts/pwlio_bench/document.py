@@ -166,6 +166,38 @@ def update_long(path, ctx):
         f.write(text)
 
 
+QUOTED_SENTENCE = ("every figure below is measured by this command except the peers' figures, "
+                   "which are quoted from issue 4 and were not measured here.")
+OLD_PEERS_HEADER = "## Against the peers and the targets"
+
+
+def update_peers(path, ctx):
+    """Rewrites only the peers section of an existing BENCHMARK.md (and our own targets table
+    after it), leaving every other figure as it was; the section replaces the quoted peers."""
+    with open(path, "r", encoding="utf-8") as f:
+        text = f.read()
+    stamp = "Updated by `{}` on {} UTC (load average {}).\n\n".format(
+        ctx["command"], datetime.datetime.utcnow().strftime("%Y-%m-%d %H:%M"), machine()["load"])
+    body = "\n".join([
+        PEERS_HEADER, "", stamp + (ctx.get("peers_text") or NO_PEERS), "",
+        "Our own targets: replay >= {min_real_time_factor:g}x real time (CPU), tracked on the "
+        "saturating run.".format(**ctx["targets"]), "",
+        report.verdict_section(ctx["results"], ctx["runs"], ctx["targets"]), "", ""])
+    header = next((h for h in (PEERS_HEADER, OLD_PEERS_HEADER) if h in text), None)
+    if header:
+        i = text.index(header)
+        j = text.index("\n## ", i + len(header)) + 1
+        text = text[:i] + body + text[j:]
+    else:
+        i = text.index("## Saturated IMU")
+        text = text[:i] + body + text[i:]
+    text = text.replace(QUOTED_SENTENCE, "every figure below is measured by the command named "
+                        "at its section, the peers' too (they run beside ours on the same "
+                        "recordings).")
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(text)
+
+
 def update_loop(path, command, loop_text):
     """Rewrites only the loop-closure section of an existing BENCHMARK.md (added before the
     long-run section when missing), leaving every other figure as it was."""

@@ -168,10 +168,13 @@ def _settle(sampler, node, odom_path):
         time.sleep(SAMPLE_PERIOD_S / 2)
 
 
-def run_live(launch_args, env, bag, topics, odom_topic, output, rate=1.0, log=print):
+def run_live(launch_args, env, bag, topics, odom_topic, output, rate=1.0, log=print,
+             data_end=None):
     """One live run. launch_args: roslaunch arguments (a launch file path, or package + file and
     args). Records odom_topic to <output>/odometry_raw.tum. Returns a dict of figures of the
-    run: cpu_s, peak_rss_mb, processes, wall_s, bag_wall_s, error (None when it ran)."""
+    run: cpu_s, peak_rss_mb, processes, wall_s, bag_wall_s, error (None when it ran).
+    data_end: the bag's last data time; after the replay /clock goes on from it (see
+    odom_recorder.py) while the node works off its queue."""
     os.makedirs(output, exist_ok=True)
     port = free_port()
     env = dict(env, ROS_MASTER_URI="http://localhost:{}".format(port), ROS_HOSTNAME="localhost")
@@ -212,6 +215,12 @@ def run_live(launch_args, env, bag, topics, odom_topic, output, rate=1.0, log=pr
                 break
             time.sleep(SAMPLE_PERIOD_S)
         result["bag_wall_s"] = time.monotonic() - t0
+        if data_end is not None:
+            # a little after the last message, so the clock never goes back
+            clock, _ = _start(["/usr/bin/python3", RECORDER, "--clock-from",
+                               "{:.6f}".format(data_end + 0.1)], env,
+                              os.path.join(output, "clock.log"))
+            started.append(clock)
         _settle(sampler, node, os.path.join(output, "odometry_raw.tum"))
         _stop(node)
         result.update(sampler.totals())

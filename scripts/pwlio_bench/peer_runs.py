@@ -62,7 +62,8 @@ def run_peer(peer, ws, recording, output, rate, log):
     env = live.workspace_env(ws)
     log("  {}: roslaunch {} ({}x)".format(peer.name, launch_path, rate))
     res = live.run_live([launch_path], env, os.path.join(recording, "data.bag"),
-                        [setup.lidar_topic, setup.imu_topic], peer.odom_topic, output, rate, log)
+                        [setup.lidar_topic, setup.imu_topic], peer.odom_topic, output, rate, log,
+                        setup.start_time_s + setup.duration_s)
     col.update({k: v for k, v in res.items() if k != "error"})
     if res["error"] and not os.path.exists(os.path.join(output, "odometry_raw.tum")):
         col["status"] = "failed: " + res["error"]
@@ -110,7 +111,7 @@ def run_ours_live(root, ws, recording, config, output, rate, log, overrides=()):
     env = live.workspace_env(ws)
     res = live.run_live(args, env, os.path.join(recording, "data.bag"),
                         [setup.lidar_topic, setup.imu_topic], "/pointwise_lio/odometry", output,
-                        rate, log)
+                        rate, log, setup.start_time_s + setup.duration_s)
     col.update({k: v for k, v in res.items() if k != "error"})
     if not os.path.exists(traj):
         col["status"] = "failed: " + (res["error"] or "no trajectory.tum written on shutdown")
