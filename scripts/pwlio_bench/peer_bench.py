@@ -110,10 +110,11 @@ class PeerBench:
             "node (no rviz) through a launch file equivalent to its shipped one, `rosbag play "
             "--clock` at {:g}x, its odometry topic recorded to TUM and evaluated as ours "
             "(`pwlio_eval`, ATE RMSE after SE(3) alignment against the IMU-frame truth). "
-            "Ours runs twice: `scripts/run_bag` (the deterministic ATE; the runner of the Results table) "
-            "and live, `roslaunch pointwise_lio <setup>.launch` + `rosbag play` like the peers "
-            "(the CPU compared). A peer that is not built in the workspace given, or that "
-            "cannot read the recording's messages, is named so, never faked.".format(self.rate),
+            "Ours runs twice: `scripts/run_bag` (the deterministic ATE; the runner of the "
+            "Results table) and live, `roslaunch pointwise_lio <setup>.launch` + `rosbag "
+            "play` like the peers (the CPU compared). A peer that is not built in the "
+            "workspace given, or that cannot read the recording's messages, is named so, never "
+            "faked.".format(self.rate),
             "",
             "Cells: ATE RMSE m / CPU-s per data-s / peak RSS MB / kept track. Ratios: ATE = "
             "ours (run_bag) / the best peer that kept track; CPU = ours (live) / the cheapest "
