@@ -140,3 +140,16 @@ def statuses(cases, peers):
                 if col and not _ok(col):
                     out.append("- `{}` seed {}: {}: {}".format(name, seed, label, col["status"]))
     return out
+
+
+def lost_lines(cases, columns):
+    """Lines naming every column that ran but did not keep track, with the rules it failed."""
+    out = []
+    for name, seeds in cases:
+        for seed, cols in seeds:
+            for key, label in columns:
+                col = cols.get(key) or {}
+                if _ok(col) and not col.get("kept"):
+                    out.append("- `{}` seed {}: {}: {}".format(
+                        name, seed, label, "; ".join(col.get("lost", [])) or "lost track"))
+    return out

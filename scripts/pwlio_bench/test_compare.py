@@ -155,6 +155,9 @@ class RatioTest(unittest.TestCase):
         self.assertIn("0.50 (FAST-LIO2)", lines[2])
         self.assertEqual(compare.statuses([("a", [(1, one)])], peers),
                          ["- `a` seed 1: Point-LIO: not found: no package"])
+        lost = dict(one, dlio=dict(col(9.0, 0.4, kept=False), lost=["ATE 9.00 m > 1 m"]))
+        self.assertEqual(compare.lost_lines([("a", [(1, lost)])], peers),
+                         ["- `a` seed 1: DLIO: ATE 9.00 m > 1 m"])
 
 
 class SeedsTest(unittest.TestCase):
