@@ -20,11 +20,12 @@ class PeerBench:
         self.cases = []          # [(case, [(seed, cols)])] in suite order
         self.configs = {}        # case -> {peer key: (params path, changes, shipped, commit)}
 
-    def _column(self, output, run):
+    def _column(self, output, run, recording=None, key=None):
         saved = os.path.join(output, "figures.json")
         if self.reuse and os.path.exists(saved):
             with open(saved, "r", encoding="utf-8") as f:
-                return json.load(f)
+                col = json.load(f)
+            return peer_runs.reevaluate(col, recording, output, key) if recording else col
         try:
             col = run()
         except Exception as e:  # noqa: BLE001 - a peer's failure is a figure, not a crash
@@ -44,7 +45,8 @@ class PeerBench:
                 os.path.join(output, "ours_live"),
                 lambda: peer_runs.run_ours_live(self.root, self.ours_ws, folder, run["config"],
                                                 os.path.join(output, "ours_live"), self.rate,
-                                                self.log, run.get("set", [])))
+                                                self.log, run.get("set", [])),
+                folder, "ours_live")
             self._log_col("ours live", cols["ours_live"])
         if folder not in self.by_recording:
             done = {}
@@ -55,7 +57,7 @@ class PeerBench:
                                                 "(--peers-ws or PWLIO_PEERS_WS)"}
                 else:
                     done[peer.key] = self._column(out, lambda p=peer, o=out: peer_runs.run_peer(
-                        p, self.peers_ws, folder, o, self.rate, self.log))
+                        p, self.peers_ws, folder, o, self.rate, self.log), folder, peer.key)
                 self._log_col(peer.name, done[peer.key])
             self.by_recording[folder] = done
         cols.update(self.by_recording[folder])

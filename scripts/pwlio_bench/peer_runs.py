@@ -6,7 +6,7 @@ import os
 import yaml
 
 from . import live, sensor, tracking
-from .peers import Installed, Unsupported
+from .peers import PEERS, Installed, Unsupported
 
 
 def _finish(col, recording, traj_path, setup, T_imu_body, output):
@@ -20,6 +20,18 @@ def _finish(col, recording, traj_path, setup, T_imu_body, output):
     with open(os.path.join(output, "figures.json"), "w", encoding="utf-8") as f:
         json.dump(col, f, indent=2, default=str)
     return col
+
+
+def reevaluate(col, recording, output, key):
+    """The figures of a saved live run recomputed from its trajectory file (--reuse-runs)."""
+    if col.get("status") != "ok":
+        return col
+    traj = os.path.join(output, "trajectory.tum" if key == "ours_live" else "odometry_raw.tum")
+    if not os.path.exists(traj):
+        return col
+    peer = next((p for p in PEERS if p.key == key), None)
+    return _finish(col, recording, traj, sensor.load(recording),
+                   peer.T_imu_body if peer else None, output)
 
 
 def generate(installed, setup, output):

@@ -82,7 +82,8 @@ class KeptTrackTest(unittest.TestCase):
                       np.concatenate([[[0, 0, 0], [0, 0, 0]], p]), [np.eye(3)] * 2 + rots)
             write_tum(gt, t + 100.0, p, rots)
             placeholder = tracking.odometry_figures(gt, est, 20.0, time_range=(100.0, 120.0))
-            self.assertEqual(placeholder["outside"], 2)
+            self.assertEqual(placeholder["outside"], 1)     # two stamp-0 poses, one kept
+            self.assertEqual(placeholder["repeated"], 1)
             self.assertAlmostEqual(placeholder["odom_hz"], 200 / 19.9, places=3)
 
 

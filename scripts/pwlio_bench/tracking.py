@@ -87,7 +87,8 @@ def _finite_rows(path):
 def odometry_figures(gt_path, est_path, duration_s, T_imu_body=None, time_range=None):
     """ATE (SE(3)-aligned, pwlio_eval.evaluate), coverage, finiteness, odometry rate.
     time_range: (first, last) data time; poses stamped outside it (+-1 s) are left out (a node
-    may publish placeholder poses stamped 0 before its first scan) and counted in 'outside'."""
+    may publish placeholder poses stamped 0 before its first scan) and counted in 'outside';
+    poses repeating an earlier stamp are left out too ('repeated')."""
     fig = {"ate_rmse_m": None, "ate_max_m": None, "coverage": 0.0, "finite": True,
            "odom_hz": None, "poses": 0, "eval_error": None}
     try:
@@ -99,6 +100,11 @@ def odometry_figures(gt_path, est_path, duration_s, T_imu_body=None, time_range=
     if est is None or len(est) < 3:
         fig["eval_error"] = "fewer than 3 finite poses"
         return fig
+    # A pose republished with the stamp of an earlier one is no new estimate (DLIO repeats its
+    # last pose thousands of times at the data's end stamp): the first one of a stamp is kept.
+    _, first = np.unique(est.stamps, return_index=True)
+    fig["repeated"] = int(len(est) - len(first))
+    est = est.subset(np.sort(first))
     if time_range is not None:
         inside = (est.stamps >= time_range[0] - 1.0) & (est.stamps <= time_range[1] + 1.0)
         fig["outside"] = int(len(est) - inside.sum())
