@@ -21,7 +21,9 @@ class SensorError(Exception):
 class SensorSetup:
     """A recording's sensors, frame-explicit (T_imu_lidar maps LiDAR points into the IMU frame).
 
-    cloud_kind: ouster | velodyne | hesai | livox_pc2 | livox_custom | xyz (no per-point time).
+    cloud_kind: ouster | velodyne | hesai | livox_pc2 | livox_custom (the driver it imitates;
+    a cloud without a per-point time field, e.g. --cloud-fields xyz, keeps its family's kind and
+    has time_field 'none', time_unit None: a user configures the peer for the same LiDAR).
     time_unit: s | ms | us | ns of the per-point time field; time_reference: "stamp" (time after
     the message stamp or the CustomMsg timebase) or "absolute".
     """
@@ -78,8 +80,6 @@ def time_unit_of(layout, time_field):
 def cloud_kind_of(lidar_model, message_type, time_field):
     if message_type.endswith("/CustomMsg"):
         return "livox_custom"
-    if time_field in ("none", "", None):
-        return "xyz"
     for prefix, kind in (("ouster", "ouster"), ("velodyne", "velodyne"), ("hesai", "hesai"),
                          ("livox", "livox_pc2")):
         if lidar_model.startswith(prefix):

@@ -97,10 +97,16 @@ class SensorSetupTest(unittest.TestCase):
         self.assertEqual(s.p_imu_lidar, T_TEST)  # the nominal one, not meta's true [9, 9, 9]
         self.assertEqual(s.imu_rate_hz, 400.0)
 
-    def test_no_time_field_is_xyz(self):
+    def test_no_time_field_keeps_the_family(self):
         model, msg, _, layout, rings = LAYOUTS["velodyne"]
-        self.assertEqual(sensor.cloud_kind_of(model, msg, "none"), "xyz")
+        self.assertEqual(sensor.cloud_kind_of(model, msg, "none"), "velodyne")
         self.assertEqual(sensor.time_unit_of("XYZIR", "none"), (None, None))
+        s = recording("velodyne")
+        s.time_field, s.time_unit = "none", None
+        p, changes = peers.FastLio().params(s, copy.deepcopy(SHIPPED_HKU), {})
+        self.assertEqual(p["preprocess"]["lidar_type"], 2)
+        self.assertEqual(p["preprocess"]["timestamp_unit"], 1)  # shipped, as nothing is known
+        self.assertNotIn("preprocess/timestamp_unit", changes)
 
     def test_bad_input_names_the_field(self):
         with self.assertRaisesRegex(sensor.SensorError, "time field 'stamp_x'"):
