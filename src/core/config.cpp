@@ -83,6 +83,12 @@ Eigen::Vector3d LidarConfig::p_imu_lidar() const {
 void FilterConfig::validate() const {
   requirePositive("filter/omega_process_noise", omega_process_noise);
   requirePositive("filter/acc_process_noise", acc_process_noise);
+  require(saturated_process_noise_scale >= 1.0 && saturated_process_noise_scale <= 1000.0,
+          "filter/saturated_process_noise_scale", saturated_process_noise_scale,
+          "a value in [1, 1000]");
+  require(std::isfinite(covariance_batch_s) && covariance_batch_s >= 0.0 &&
+              covariance_batch_s <= 0.005,
+          "filter/covariance_batch", covariance_batch_s, "a value in [0, 0.005] s");
   require(knn >= 3 && knn <= 20, "filter/knn", knn, "an integer in [3, 20]");
   requirePositive("filter/max_neighbor_distance", max_neighbor_distance_m);
   requirePositive("filter/plane_threshold", plane_threshold_m);
@@ -97,6 +103,9 @@ void FilterConfig::validate() const {
           "filter/extrinsic_translation_std", extrinsic_translation_std_m, "a value in (0, 1] m");
   requireNonNegative("filter/extrinsic_rotation_walk", extrinsic_rotation_walk);
   requireNonNegative("filter/extrinsic_translation_walk", extrinsic_translation_walk);
+  require(std::isfinite(time_offset_std_s) && time_offset_std_s > 0.0 && time_offset_std_s <= 0.05,
+          "filter/time_offset_std", time_offset_std_s, "a value in (0, 0.05] s");
+  requireNonNegative("filter/time_offset_walk", time_offset_walk);
 }
 
 void MapConfig::validate() const {

@@ -35,14 +35,31 @@ void PointwiseEkf::updateExtrinsicBlock(const StateVector& gain, const Extrinsic
   P_ee_.noalias() -= gain_e * pht_e.transpose();
 }
 
+int PointwiseEkf::applySaturatedBound(int i, int j, double predicted, double reading,
+                                      double limit, double variance) {
+  // The sensor reads (at least) the limit with the reading's sign; a prediction inside the
+  // range contradicts it and is pulled to the limit; one beyond it is consistent and left.
+  const double sign = reading > 0.0 ? 1.0 : -1.0;
+  if (sign * predicted >= limit) return 0;
+  updateTwoEntry(i, j, sign * limit - predicted, variance);
+  return 1;
+}
+
 ImuUpdateResult PointwiseEkf::updateImu(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel,
                                         const ImuMeasurementModel& model) {
+  flushCovariance();  // the IMU update needs the covariance at its own time
   ImuUpdateResult result;
   const Eigen::Vector3d gyro_var = model.gyro_noise.cwiseAbs2();
   const Eigen::Vector3d accel_var = model.accel_noise.cwiseAbs2();
   for (int axis = 0; axis < 3; ++axis) {
     if (model.gyro_limit > 0.0 && std::abs(gyro[axis]) >= model.gyro_limit) {
       ++result.gyro_saturated;  // clipped: the reading says nothing beyond "at least the limit"
+      result.gyro_saturated_axes |= 1u << axis;
+      if (model.saturated_bound) {
+        const double predicted = x_.omega_imu[axis] + x_.bg[axis];
+        result.bounds_applied += applySaturatedBound(idx::kOmega + axis, idx::kBg + axis, predicted,
+                                                     gyro[axis], model.gyro_limit, gyro_var[axis]);
+      }
     } else {
       const double r = gyro[axis] - x_.omega_imu[axis] - x_.bg[axis];
       updateTwoEntry(idx::kOmega + axis, idx::kBg + axis, r, gyro_var[axis]);
@@ -50,6 +67,13 @@ ImuUpdateResult PointwiseEkf::updateImu(const Eigen::Vector3d& gyro, const Eigen
     }
     if (model.accel_limit > 0.0 && std::abs(accel[axis]) >= model.accel_limit) {
       ++result.accel_saturated;
+      result.accel_saturated_axes |= 1u << axis;
+      if (model.saturated_bound) {
+        const double predicted = x_.acc_imu[axis] + x_.ba[axis];
+        result.bounds_applied += applySaturatedBound(idx::kAcc + axis, idx::kBa + axis, predicted,
+                                                     accel[axis], model.accel_limit,
+                                                     accel_var[axis]);
+      }
     } else {
       const double r = accel[axis] - x_.acc_imu[axis] - x_.ba[axis];
       updateTwoEntry(idx::kAcc + axis, idx::kBa + axis, r, accel_var[axis]);
@@ -81,7 +105,7 @@ void PointwiseEkf::updatePoseScalar(const Eigen::Matrix<double, 6, 1>& h, double
 double PointwiseEkf::poseExtrinsicInnovationVariance(const PoseExtrinsicJacobian& h,
                                                      double variance) const {
   const Eigen::Matrix<double, 6, 1> h_pose = h.head<6>();
-  const ExtrinsicVector h_e = h.tail<6>();
+  const ExtrinsicVector h_e = h.tail<kExtrinsicDim>();
   return h_pose.dot(P_.topLeftCorner<6, 6>() * h_pose) +
          2.0 * h_pose.dot(P_xe_.topRows<6>() * h_e) + h_e.dot(P_ee_ * h_e) + variance;
 }
@@ -89,7 +113,7 @@ double PointwiseEkf::poseExtrinsicInnovationVariance(const PoseExtrinsicJacobian
 void PointwiseEkf::updatePoseExtrinsicScalar(const PoseExtrinsicJacobian& h, double residual,
                                              double variance) {
   const Eigen::Matrix<double, 6, 1> h_pose = h.head<6>();
-  const ExtrinsicVector h_e = h.tail<6>();
+  const ExtrinsicVector h_e = h.tail<kExtrinsicDim>();
   // P h^T split into the state rows (24x6 + 24x6 work) and the extrinsic rows.
   const StateVector pht = P_.leftCols<6>() * h_pose + P_xe_ * h_e;
   const ExtrinsicVector pht_e = P_xe_.topRows<6>().transpose() * h_pose + P_ee_ * h_e;

@@ -44,18 +44,31 @@ bool fitPlane(const std::vector<Neighbor>& neighbors, std::size_t min_points, do
   return true;
 }
 
+namespace {
+
+// Velocity of the point p_imu (IMU frame) in the world: v + R (omega x p_imu).
+Eigen::Vector3d pointVelocity(const State& x, const Eigen::Vector3d& p_imu) {
+  return x.v_world + x.R_world_imu * x.omega_imu.cross(p_imu);
+}
+
+}  // namespace
+
 Eigen::Vector3d pointToWorld(const State& x, const Extrinsic& extrinsic,
                              const Eigen::Vector3d& p_lidar) {
   const Eigen::Vector3d p_imu = extrinsic.R_imu_lidar * p_lidar + extrinsic.p_imu_lidar;
-  return x.R_world_imu * p_imu + x.p_world_imu;
+  const Eigen::Vector3d p_world = x.R_world_imu * p_imu + x.p_world_imu;
+  if (extrinsic.time_offset_s == 0.0) return p_world;
+  // Measured dt later than the state's time: first order in dt (|dt| of a few ms).
+  return p_world + extrinsic.time_offset_s * pointVelocity(x, p_imu);
 }
 
 PointResidual pointToPlane(const State& x, const Extrinsic& extrinsic,
                            const Eigen::Vector3d& p_lidar, const Plane& plane) {
   // r = n^T (R Exp(dtheta) p_imu + p + dp) + d;  dr/ddtheta = -n^T R [p_imu]x = (p_imu x R^T n)^T
+  // (The time-offset term of pointToWorld is left out of h: it is dt-small.)
   const Eigen::Vector3d p_imu = extrinsic.R_imu_lidar * p_lidar + extrinsic.p_imu_lidar;
   PointResidual out;
-  out.residual = plane.normal.dot(x.R_world_imu * p_imu + x.p_world_imu) + plane.d;
+  out.residual = plane.normal.dot(pointToWorld(x, extrinsic, p_lidar)) + plane.d;
   out.h.head<3>() = p_imu.cross(x.R_world_imu.transpose() * plane.normal);
   out.h.tail<3>() = plane.normal;
   return out;
@@ -65,10 +78,14 @@ ExtrinsicVector extrinsicJacobian(const State& x, const Extrinsic& extrinsic,
                                   const Eigen::Vector3d& p_lidar, const Plane& plane) {
   // p_imu = R_il Exp(dtheta_e) p_lidar + p_il + dp_e  =>  dp_imu = -R_il [p_lidar]x dtheta_e + dp_e
   // r = n^T (R p_imu + p) + d  =>  dr/ddtheta_e = (p_lidar x R_il^T R^T n)^T, dr/ddp_e = (R^T n)^T
+  // r = n^T (p_world + dt (v + R (omega x p_imu))) + d  =>  dr/ddt = n^T (v + R (omega x p_imu))
+  // (the time-offset term's own dependence on the extrinsic is dt-small and left out)
   const Eigen::Vector3d n_imu = x.R_world_imu.transpose() * plane.normal;
+  const Eigen::Vector3d p_imu = extrinsic.R_imu_lidar * p_lidar + extrinsic.p_imu_lidar;
   ExtrinsicVector h;
   h.head<3>() = p_lidar.cross(extrinsic.R_imu_lidar.transpose() * n_imu);
-  h.tail<3>() = n_imu;
+  h.segment<3>(3) = n_imu;
+  h[6] = plane.normal.dot(pointVelocity(x, p_imu));
   return h;
 }
 

@@ -47,6 +47,7 @@ Pipeline::Impl::Impl(const PipelineConfig& cfg)
   imu_model.gyro_noise = configuredNoise(cfg.imu).gyro;
   imu_model.accel_noise = configuredNoise(cfg.imu).accel;
   const bool check = cfg.imu.saturation_check;
+  imu_model.saturated_bound = cfg.imu.saturation_bound;
   imu_model.gyro_limit = (check && cfg.imu.gyro_range_rad_s > 0.0)
                              ? cfg.imu.saturation_margin * cfg.imu.gyro_range_rad_s
                              : 0.0;
@@ -237,7 +238,17 @@ Eigen::Isometry3d Pipeline::T_imu_lidar() const {
 }
 
 Eigen::Matrix<double, 6, 6> Pipeline::extrinsicCovariance() const {
-  return impl_->filter.extrinsicCovariance();
+  return impl_->filter.extrinsicCovariance().topLeftCorner<6, 6>();
+}
+
+LidarTimeOffset Pipeline::lidarTimeOffset() const {
+  LidarTimeOffset out;
+  out.configured_s = impl_->config.lidar.time_offset_s;
+  const PointwiseEkf& f = impl_->filter;
+  if (!f.estimatesExtrinsic()) return out;
+  out.estimated_s = f.extrinsic().time_offset_s;
+  out.std_s = std::sqrt(std::max(0.0, f.extrinsicCovariance()(6, 6)));
+  return out;
 }
 
 }  // namespace pointwise_lio::core

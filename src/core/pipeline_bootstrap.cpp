@@ -9,12 +9,22 @@
 
 namespace pointwise_lio::core {
 namespace {
+// The calibration states: the extrinsic and/or the time offset; a part not estimated has a
+// prior of zero and no walk, so it stays exactly as configured.
 ExtrinsicModel extrinsicModel(const FilterConfig& c) {
   ExtrinsicModel m;
-  m.rotation_std_rad = c.extrinsic_rotation_std_rad;
-  m.translation_std_m = c.extrinsic_translation_std_m;
-  m.rotation_walk = c.extrinsic_rotation_walk;
-  m.translation_walk = c.extrinsic_translation_walk;
+  if (c.estimate_extrinsic) {
+    m.rotation_std_rad = c.extrinsic_rotation_std_rad;
+    m.translation_std_m = c.extrinsic_translation_std_m;
+    m.rotation_walk = c.extrinsic_rotation_walk;
+    m.translation_walk = c.extrinsic_translation_walk;
+  } else {
+    m.rotation_std_rad = m.translation_std_m = 0.0;
+  }
+  if (c.estimate_time_offset) {
+    m.time_offset_std_s = c.time_offset_std_s;
+    m.time_offset_walk = c.time_offset_walk;
+  }
   return m;
 }
 }  // namespace
@@ -23,7 +33,8 @@ void Pipeline::Impl::startFilter() {
   State x = initializer.state();
   x.v_world = bootstrap.v0_world;
   filter.reset(x, initializer.covariance());
-  if (config.filter.estimate_extrinsic) {
+  filter.setCovarianceBatch(config.filter.covariance_batch_s);
+  if (config.filter.estimate_extrinsic || config.filter.estimate_time_offset) {
     filter.estimateExtrinsic(extrinsic, extrinsicModel(config.filter));
   }
   filter_time = initializer.time();

@@ -92,6 +92,7 @@ struct Pipeline::Impl {
   void processImu(const ImuSample& sample, ProcessOutput& out);
   /// Feeds the online noise estimate; with imu/estimate_noise the filter uses its value.
   void learnImuNoise(const ImuSample& sample_si);
+  void boostSaturatedAxes(const ImuUpdateResult& r);
   void processPointRun(PendingScan& scan, double t_end, ProcessOutput& out);
   void fusePointGroup(PendingScan& scan, ProcessOutput& out);
   void finishScan(PendingScan& scan, ProcessOutput& out);

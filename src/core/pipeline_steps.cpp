@@ -18,6 +18,7 @@ void Pipeline::Impl::processImu(const ImuSample& sample, ProcessOutput& out) {
     const Eigen::Vector3d accel = sample.accel_imu * initializer.status().accel_scale;
     learnImuNoise(ImuSample{sample.t, sample.gyro_imu, accel});
     const ImuUpdateResult r = filter.updateImu(sample.gyro_imu, accel, imu_model);
+    boostSaturatedAxes(r);
     followImuOnly(sample, accel);
     ++totals.imu_samples;
     totals.saturated_gyro += static_cast<std::size_t>(r.gyro_saturated);
@@ -26,6 +27,15 @@ void Pipeline::Impl::processImu(const ImuSample& sample, ProcessOutput& out) {
     if (!stateHealthy() && reset_requested) return;
   }
   emitOdometry(out);
+}
+
+// Until the next sample, an axis that is saturated now may change faster than the model says.
+void Pipeline::Impl::boostSaturatedAxes(const ImuUpdateResult& r) {
+  const double boost = config.filter.saturated_process_noise_scale;
+  for (int axis = 0; axis < 3; ++axis) {
+    noise.omega_scale[axis] = (r.gyro_saturated_axes >> axis) & 1u ? boost : 1.0;
+    noise.acc_scale[axis] = (r.accel_saturated_axes >> axis) & 1u ? boost : 1.0;
+  }
 }
 
 void Pipeline::Impl::learnImuNoise(const ImuSample& s) {

@@ -63,8 +63,8 @@ void propagateCovariance(const TransitionBlocks& F, const ProcessNoise& noise,
   const double q_bg = noise.bg_walk * noise.bg_walk * dt;
   const double q_ba = noise.ba_walk * noise.ba_walk * dt;
   for (int i = 0; i < 3; ++i) {
-    P(idx::kOmega + i, idx::kOmega + i) += q_omega;
-    P(idx::kAcc + i, idx::kAcc + i) += q_acc;
+    P(idx::kOmega + i, idx::kOmega + i) += q_omega * noise.omega_scale[i] * noise.omega_scale[i];
+    P(idx::kAcc + i, idx::kAcc + i) += q_acc * noise.acc_scale[i] * noise.acc_scale[i];
     P(idx::kBg + i, idx::kBg + i) += q_bg;
     P(idx::kBa + i, idx::kBa + i) += q_ba;
   }
@@ -78,6 +78,7 @@ void propagateCrossCovariance(const TransitionBlocks& F, CrossCovariance& P_xe) 
 void PointwiseEkf::reset(const State& x, const StateCovariance& P) {
   x_ = x;
   P_ = P;
+  pending_covariance_dt_ = 0.0;
   has_extrinsic_ = false;
   P_xe_.setZero();
   P_ee_.setZero();
@@ -89,14 +90,16 @@ void PointwiseEkf::estimateExtrinsic(const Extrinsic& initial, const ExtrinsicMo
   extrinsic_model_ = model;
   ExtrinsicVector sigma;
   sigma << Eigen::Vector3d::Constant(model.rotation_std_rad),
-      Eigen::Vector3d::Constant(model.translation_std_m);
+      Eigen::Vector3d::Constant(model.translation_std_m), model.time_offset_std_s;
   P_ee_ = sigma.cwiseAbs2().asDiagonal();
   // The first map will be built with this extrinsic, so it is anchored to the first LiDAR pose
   // R_L = R R_e, p_L = R p_e + p, not to the IMU: an extrinsic error de moves the IMU pose (and
   // gravity) in the map frame by G de, dx = G de (docs/ESTIMATOR.md). Prior: P + G S G^T.
+  // The time offset does not move a map built at rest (its column of G is zero).
   const Eigen::Matrix3d& R = x_.R_world_imu;
   const Eigen::Matrix3d& R_e = initial.R_imu_lidar;
-  Eigen::Matrix<double, kStateDim, kExtrinsicDim> G = Eigen::Matrix<double, kStateDim, 6>::Zero();
+  Eigen::Matrix<double, kStateDim, kExtrinsicDim> G =
+      Eigen::Matrix<double, kStateDim, kExtrinsicDim>::Zero();
   G.block<3, 3>(idx::kRot, 0) = -R_e;
   G.block<3, 3>(idx::kPos, 0) = -R * so3::hat(initial.p_imu_lidar) * R_e;
   G.block<3, 3>(idx::kPos, 3) = -R;
@@ -107,12 +110,34 @@ void PointwiseEkf::estimateExtrinsic(const Extrinsic& initial, const ExtrinsicMo
 
 void PointwiseEkf::propagate(double dt, const ProcessNoise& noise) {
   if (!(dt > 0.0)) return;
-  const TransitionBlocks F = transitionBlocks(x_, dt);
-  // Mean: as predictState, reusing Exp(omega dt) = F.rot_rot^T.
-  const Eigen::Vector3d a_world = x_.R_world_imu * x_.acc_imu + x_.gravity_world;
-  x_.p_world_imu += x_.v_world * dt + 0.5 * a_world * dt * dt;
-  x_.v_world += a_world * dt;
-  x_.R_world_imu = so3::normalize(x_.R_world_imu * F.rot_rot.transpose());
+  if (covariance_batch_s_ <= 0.0) {
+    const TransitionBlocks F = transitionBlocks(x_, dt);
+    // Mean: as predictState, reusing Exp(omega dt) = F.rot_rot^T.
+    const Eigen::Vector3d a_world = x_.R_world_imu * x_.acc_imu + x_.gravity_world;
+    x_.p_world_imu += x_.v_world * dt + 0.5 * a_world * dt * dt;
+    x_.v_world += a_world * dt;
+    x_.R_world_imu = so3::normalize(x_.R_world_imu * F.rot_rot.transpose());
+    return propagateCovarianceOver(F, noise);
+  }
+  // Batched: over a fraction of a millisecond (the points of one laser firing after another)
+  // the transition is the identity to first order; one step over the sum, with the transition
+  // at the current state, differs from their product by O(dt^2) terms.
+  if (pending_covariance_dt_ > 0.0 && !(noise == pending_noise_)) flushCovariance();
+  x_ = predictState(x_, dt);
+  pending_covariance_dt_ += dt;
+  pending_noise_ = noise;
+  if (pending_covariance_dt_ >= covariance_batch_s_) flushCovariance();
+}
+
+void PointwiseEkf::flushCovariance() {
+  if (!(pending_covariance_dt_ > 0.0)) return;
+  const double dt = pending_covariance_dt_;
+  pending_covariance_dt_ = 0.0;
+  propagateCovarianceOver(transitionBlocks(x_, dt), pending_noise_);
+}
+
+void PointwiseEkf::propagateCovarianceOver(const TransitionBlocks& F, const ProcessNoise& noise) {
+  const double dt = F.dt;
   propagateCovariance(F, noise, P_);
   if (!has_extrinsic_) return;
   propagateCrossCovariance(F, P_xe_);
@@ -122,6 +147,7 @@ void PointwiseEkf::propagate(double dt, const ProcessNoise& noise) {
     P_ee_(i, i) += q_rot;
     P_ee_(3 + i, 3 + i) += q_pos;
   }
+  P_ee_(6, 6) += extrinsic_model_.time_offset_walk * extrinsic_model_.time_offset_walk * dt;
 }
 
 }  // namespace pointwise_lio::core

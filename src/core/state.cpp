@@ -33,14 +33,16 @@ StateVector boxminus(const State& y, const State& x) {
 Extrinsic boxplus(const Extrinsic& e, const ExtrinsicVector& de) {
   Extrinsic f;
   f.R_imu_lidar = so3::normalize(e.R_imu_lidar * so3::Exp(de.head<3>()));
-  f.p_imu_lidar = e.p_imu_lidar + de.tail<3>();
+  f.p_imu_lidar = e.p_imu_lidar + de.segment<3>(3);
+  f.time_offset_s = e.time_offset_s + de[6];
   return f;
 }
 
 ExtrinsicVector boxminus(const Extrinsic& f, const Extrinsic& e) {
   ExtrinsicVector de;
   de.head<3>() = so3::Log(e.R_imu_lidar.transpose() * f.R_imu_lidar);
-  de.tail<3>() = f.p_imu_lidar - e.p_imu_lidar;
+  de.segment<3>(3) = f.p_imu_lidar - e.p_imu_lidar;
+  de[6] = f.time_offset_s - e.time_offset_s;
   return de;
 }
 

@@ -194,6 +194,10 @@ void OfflineRunner::Impl::finish(core::Pipeline& pipeline, double wall_s, double
   stats.scan_cpu_ms_max = percentile(stats.scan_cpu_ms, 1.0);
   stats.map_points = pipeline.mapSize();
   stats.init_status = pipeline.initStatus().message;
+  const core::LidarTimeOffset offset = pipeline.lidarTimeOffset();
+  stats.time_offset_configured_s = offset.configured_s;
+  stats.time_offset_estimated_s = offset.estimated_s;
+  stats.time_offset_std_s = offset.std_s;
   const core::ImuNoise noise = pipeline.imuNoise();
   for (int a = 0; a < 3; ++a) {
     stats.imu_gyro_noise_rad_s[a] = noise.gyro[a];

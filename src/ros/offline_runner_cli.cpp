@@ -154,6 +154,9 @@ std::string statsToJson(const RunnerStats& s) {
       << "  \"init_status\": " << jsonString(s.init_status) << ",\n"
       << "  \"imu_noise\": {\"gyro_rad_s\": " << triple(s.imu_gyro_noise_rad_s)
       << ", \"accel_m_s2\": " << triple(s.imu_accel_noise_m_s2) << "},\n"
+      << "  \"lidar_time_offset\": {\"configured_s\": " << number(s.time_offset_configured_s)
+      << ", \"estimated_s\": " << number(s.time_offset_estimated_s)
+      << ", \"std_s\": " << number(s.time_offset_std_s) << "},\n"
       << "  \"cloud_decision\": " << jsonString(s.cloud_decision) << ",\n"
       << "  \"clock_message\": " << jsonString(s.clock_message) << ",\n"
       << "  \"warnings\": [";

@@ -34,6 +34,9 @@ struct ImuConfig {
   /// A channel whose |reading| >= saturation_margin * range is saturated and left out.
   double saturation_margin = 0.99;
   bool saturation_check = true;
+  /// A saturated reading bounds the rate from below (the truth is at least the limit): a
+  /// prediction inside the range is pulled to the limit.
+  bool saturation_bound = true;
   double gyro_noise_rad_s = 0.01;      ///< white noise std of one gyro sample
   double accel_noise_m_s2 = 0.1;       ///< white noise std of one accel sample
   double gyro_bias_walk = 1e-4;        ///< rad/s^2/sqrt(Hz)
@@ -51,8 +54,12 @@ struct ImuConfig {
     v("accel_range", accel_range_m_s2, "m/s^2", "per-axis accel full scale (<=0: unknown)");
     v("saturation_margin", saturation_margin, "", "fraction of the range that counts as saturated");
     v("saturation_check", saturation_check, "", "leave saturated channels out of the update");
-    v("gyro_noise", gyro_noise_rad_s, "rad/s", "gyro white noise std per sample");
-    v("accel_noise", accel_noise_m_s2, "m/s^2", "accel white noise std per sample");
+    v("saturation_bound", saturation_bound, "",
+      "a saturated reading pulls a prediction inside the range to the limit");
+    v("gyro_noise", gyro_noise_rad_s, "rad/s",
+      "gyro white noise std per sample (a prior with imu/estimate_noise)");
+    v("accel_noise", accel_noise_m_s2, "m/s^2",
+      "accel white noise std per sample (a prior with imu/estimate_noise)");
     v("gyro_bias_walk", gyro_bias_walk, "rad/s^2/sqrt(Hz)", "gyro bias random walk");
     v("accel_bias_walk", accel_bias_walk, "m/s^3/sqrt(Hz)", "accel bias random walk");
     v("gravity", gravity_m_s2, "m/s^2", "local gravity magnitude");
@@ -100,6 +107,13 @@ struct LidarConfig {
 struct FilterConfig {
   double omega_process_noise = 10.0;  ///< angular acceleration std, rad/s^2/sqrt(Hz)
   double acc_process_noise = 10.0;    ///< jerk std, m/s^3/sqrt(Hz)
+  /// Factor on the two above for an axis whose IMU channel is saturated: beyond the range the
+  /// rate can change faster than the sensor shows, and only the LiDAR points can follow it.
+  double saturated_process_noise_scale = 10.0;
+  /// The covariance follows the mean once per this much propagated time (and before each IMU
+  /// update); 0: with every point time. Points a few microseconds apart (one laser firing after
+  /// another) would otherwise each pay a full covariance propagation.
+  double covariance_batch_s = 0.0005;
   int knn = 5;                        ///< neighbours for the plane fit
   double max_neighbor_distance_m = 1.5;
   double plane_threshold_m = 0.1;     ///< max point-to-fitted-plane distance of the neighbours
@@ -113,11 +127,21 @@ struct FilterConfig {
   double extrinsic_translation_std_m = 0.05;  ///< initial std of the extrinsic translation
   double extrinsic_rotation_walk = 0.0;       ///< rad/sqrt(s); 0: the extrinsic is constant
   double extrinsic_translation_walk = 0.0;    ///< m/sqrt(s); 0: constant
+  /// Estimate the residual LiDAR-IMU time offset online (one more state, starting from
+  /// lidar/time_offset): a LiDAR whose stamps are a few ms off the IMU's drags every point by the
+  /// sensor's motion over that time. Observable while the sensor moves or turns.
+  bool estimate_time_offset = false;
+  double time_offset_std_s = 0.01;            ///< s: initial std of the estimated time offset
+  double time_offset_walk = 0.0;              ///< s/sqrt(s); 0: constant
 
   template <class V>
   void visit(V& v) {
     v("omega_process_noise", omega_process_noise, "rad/s^2/sqrt(Hz)", "angular rate random walk");
     v("acc_process_noise", acc_process_noise, "m/s^3/sqrt(Hz)", "acceleration random walk");
+    v("saturated_process_noise_scale", saturated_process_noise_scale, "",
+      "factor on the omega / acc random walk of an axis whose IMU channel is saturated");
+    v("covariance_batch", covariance_batch_s, "s",
+      "propagate the covariance once per this much time between IMU samples (0: every point)");
     v("knn", knn, "", "neighbours for the plane fit");
     v("max_neighbor_distance", max_neighbor_distance_m, "m", "farthest neighbour used");
     v("plane_threshold", plane_threshold_m, "m", "planarity: max neighbour distance to plane");
@@ -132,6 +156,11 @@ struct FilterConfig {
       "random walk of the estimated extrinsic rotation (0: constant)");
     v("extrinsic_translation_walk", extrinsic_translation_walk, "m/sqrt(s)",
       "random walk of the estimated extrinsic translation (0: constant)");
+    v("estimate_time_offset", estimate_time_offset, "",
+      "estimate the residual LiDAR-IMU time offset online");
+    v("time_offset_std", time_offset_std_s, "s", "initial std of the estimated time offset");
+    v("time_offset_walk", time_offset_walk, "s/sqrt(s)",
+      "random walk of the estimated time offset (0: constant)");
   }
   void validate() const;
 };

@@ -45,14 +45,17 @@ inline const Extrinsic& extrinsicInUse(const PointwiseEkf& filter, const Extrins
   return filter.estimatesExtrinsic() ? filter.extrinsic() : fixed;
 }
 
-/// p_world = R_world_imu (R_imu_lidar p_lidar + p_imu_lidar) + p_world_imu.
+/// p_world = R_world_imu p_imu + p_world_imu + dt (v_world + R_world_imu (omega_imu x p_imu))
+/// with p_imu = R_imu_lidar p_lidar + p_imu_lidar and dt = extrinsic.time_offset_s: the point
+/// moved with the sensor for dt beyond the state's time (first order).
 Eigen::Vector3d pointToWorld(const State& x, const Extrinsic& extrinsic,
                              const Eigen::Vector3d& p_lidar);
 /// Residual and Jacobian: h = [ (p_imu x R^T n)^T, n^T ].
 PointResidual pointToPlane(const State& x, const Extrinsic& extrinsic,
                            const Eigen::Vector3d& p_lidar, const Plane& plane);
-/// d residual / d [dtheta_e, dp_e] (extrinsic perturbed as in state.hpp):
-/// [ (p_lidar x (R_world_imu R_imu_lidar)^T n)^T, (R_world_imu^T n)^T ].
+/// d residual / d [dtheta_e, dp_e, dt] (calibration perturbed as in state.hpp):
+/// [ (p_lidar x (R_world_imu R_imu_lidar)^T n)^T, (R_world_imu^T n)^T,
+///   n^T (v_world + R_world_imu (omega_imu x p_imu)) ].
 ExtrinsicVector extrinsicJacobian(const State& x, const Extrinsic& extrinsic,
                                   const Eigen::Vector3d& p_lidar, const Plane& plane);
 

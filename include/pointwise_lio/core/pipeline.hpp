@@ -84,6 +84,14 @@ struct InputCounters {
   std::size_t points_dropped_time = 0;       ///< time far from the IMU stream (health/)
 };
 
+/// The LiDAR-IMU time offset: lidar/time_offset plus, with filter/estimate_time_offset, the
+/// online estimate of what is left (a point stamped t was measured at t + configured + estimated).
+struct LidarTimeOffset {
+  double configured_s = 0.0;
+  double estimated_s = 0.0;  ///< 0 when not estimated
+  double std_s = 0.0;        ///< 0 when not estimated
+};
+
 class Pipeline {
  public:
   /// Throws ConfigError when the config is invalid.
@@ -118,6 +126,7 @@ class Pipeline {
   Eigen::Isometry3d T_imu_lidar() const;
   /// Covariance of [rotation (rad, LiDAR frame), translation (m)] of that estimate (0 if fixed).
   Eigen::Matrix<double, 6, 6> extrinsicCovariance() const;
+  LidarTimeOffset lidarTimeOffset() const;
 
  private:
   struct Impl;

@@ -36,20 +36,24 @@ struct State {
   Eigen::Vector3d acc_imu = Eigen::Vector3d::Zero();      ///< specific force, m/s^2 (bias-free)
 };
 
-/// T_imu_lidar as a rotation and a translation (p_imu = R_imu_lidar p_lidar + p_imu_lidar).
+/// The LiDAR's calibration against the IMU: T_imu_lidar as a rotation and a translation
+/// (p_imu = R_imu_lidar p_lidar + p_imu_lidar), and the residual time offset of its points:
+/// a point stamped t (after lidar/time_offset) was measured at t + time_offset_s.
 struct Extrinsic {
   Eigen::Matrix3d R_imu_lidar = Eigen::Matrix3d::Identity();
   Eigen::Vector3d p_imu_lidar = Eigen::Vector3d::Zero();  ///< m, LiDAR origin in the IMU frame
+  double time_offset_s = 0.0;                             ///< s, estimated online (0: fixed)
 };
 
-constexpr int kExtrinsicDim = 6;
+/// Error of the calibration: [dtheta_e (0:3), dp_e (3:6), dt (6)].
+constexpr int kExtrinsicDim = 7;
 using ExtrinsicVector = Eigen::Matrix<double, kExtrinsicDim, 1>;
 
 /// x [+] dx: rotation by right multiplication with Exp(dtheta), the rest by addition.
 State boxplus(const State& x, const StateVector& dx);
 /// y [-] x: the dx with x [+] dx == y.
 StateVector boxminus(const State& y, const State& x);
-/// e [+] de: R_imu_lidar Exp(de[0:3]), p_imu_lidar + de[3:6].
+/// e [+] de: R_imu_lidar Exp(de[0:3]), p_imu_lidar + de[3:6], time_offset_s + de[6].
 Extrinsic boxplus(const Extrinsic& e, const ExtrinsicVector& de);
 /// f [-] e: the de with e [+] de == f.
 ExtrinsicVector boxminus(const Extrinsic& f, const Extrinsic& e);

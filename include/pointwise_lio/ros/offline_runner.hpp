@@ -73,6 +73,11 @@ struct RunnerStats {
   /// Per-axis IMU noise per sample the filter used at the end (learned or configured).
   std::array<double, 3> imu_gyro_noise_rad_s{};
   std::array<double, 3> imu_accel_noise_m_s2{};
+  /// LiDAR-IMU time offset at the end: lidar/time_offset and the online estimate on top of it
+  /// (filter/estimate_time_offset; 0 and 0 when not estimated).
+  double time_offset_configured_s = 0.0;
+  double time_offset_estimated_s = 0.0;
+  double time_offset_std_s = 0.0;
   std::string cloud_decision;          ///< how point times were read
   std::string clock_message;           ///< clock mismatch diagnosis ("" when none)
   std::vector<std::string> warnings;   ///< distinct adapter warnings / errors (first of each)

@@ -1,5 +1,6 @@
-// Online LiDAR-IMU extrinsic: the point-to-plane Jacobian w.r.t. the extrinsic against numerical
-// differentiation, and the sparse 30-dim updates / propagation against the dense Kalman formulas.
+// Online LiDAR-IMU calibration (extrinsic and time offset): the point-to-plane Jacobian w.r.t.
+// the calibration against numerical differentiation, and the sparse 31-dim updates / propagation
+// against the dense Kalman formulas.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -20,7 +21,7 @@ Extrinsic randomExtrinsic(std::mt19937& rng) {
   Extrinsic e;
   e.R_imu_lidar = so3::Exp(test::randomVector(rng, 1.0));
   e.p_imu_lidar = test::randomVector(rng, 0.2);
-  return e;
+  return e;  // time offset 0: its products with the other columns are left out of h (dt-small)
 }
 
 TEST(Extrinsic, BoxplusBoxminusRoundTrip) {
@@ -28,7 +29,7 @@ TEST(Extrinsic, BoxplusBoxminusRoundTrip) {
   for (int i = 0; i < 50; ++i) {
     const Extrinsic e = randomExtrinsic(rng);
     ExtrinsicVector d;
-    d << test::randomVector(rng, 0.5), test::randomVector(rng, 0.1);
+    d << test::randomVector(rng, 0.5), test::randomVector(rng, 0.1), 0.003 * (i - 25);
     EXPECT_LT((boxminus(boxplus(e, d), e) - d).norm(), 1e-9);
   }
 }
@@ -53,6 +54,74 @@ TEST(Extrinsic, PointToPlaneJacobianMatchesNumerical) {
   }
 }
 
+// The time-offset column: a point measured dt later than the state's time has moved with the
+// sensor (v + R (omega x p_imu)) dt; the Jacobian against central differences of the residual,
+// and pointToWorld against the pose propagated by dt with the state's own rates.
+TEST(Extrinsic, TimeOffsetMovesThePointWithTheSensor) {
+  std::mt19937 rng(31);
+  for (int i = 0; i < 30; ++i) {
+    State x = test::randomState(rng);
+    Extrinsic e = randomExtrinsic(rng);
+    const Eigen::Vector3d p_lidar = test::randomVector(rng, 10.0);
+    const double dt = 1e-3;
+    e.time_offset_s = dt;
+    State later = x;
+    later.R_world_imu = x.R_world_imu * so3::Exp(x.omega_imu * dt);
+    later.p_world_imu = x.p_world_imu + x.v_world * dt;
+    Extrinsic e0 = e;
+    e0.time_offset_s = 0.0;
+    // First order in dt: what is left is the rotation's second-order term |omega|^2 |p| dt^2 / 2
+    // (up to ~3e-4 m here), against a first-order motion of |v + R omega x p| dt (~0.04 m).
+    const Eigen::Vector3d p_imu = e.R_imu_lidar * p_lidar + e.p_imu_lidar;
+    const double second_order = x.omega_imu.squaredNorm() * p_imu.norm() * dt * dt;
+    const Eigen::Vector3d moved = pointToWorld(x, e, p_lidar) - pointToWorld(x, e0, p_lidar);
+    EXPECT_LT((pointToWorld(x, e, p_lidar) - pointToWorld(later, e0, p_lidar)).norm(),
+              second_order);
+    EXPECT_GT(moved.norm(), 20.0 * second_order);
+  }
+}
+
+TEST(Extrinsic, TimeOffsetJacobianMatchesNumerical) {
+  std::mt19937 rng(33);
+  for (int i = 0; i < 30; ++i) {
+    const State x = test::randomState(rng);
+    Extrinsic e = randomExtrinsic(rng);
+    e.time_offset_s = 0.002 * (i - 15);  // the residual is linear in it
+    Plane plane;
+    plane.normal = test::randomVector(rng, 1.0).normalized();
+    plane.d = -1.0;
+    const Eigen::Vector3d p_lidar = test::randomVector(rng, 10.0);
+    const ExtrinsicVector h = extrinsicJacobian(x, e, p_lidar, plane);
+    ExtrinsicVector d = ExtrinsicVector::Zero();
+    d[6] = 1e-5;
+    const double plus = pointToPlane(x, boxplus(e, d), p_lidar, plane).residual;
+    const double minus = pointToPlane(x, boxplus(e, -d), p_lidar, plane).residual;
+    EXPECT_NEAR(h[6], (plus - minus) / 2e-5, 1e-6 * std::max(1.0, std::abs(h[6])));
+  }
+}
+
+// A prior std of zero keeps that part of the calibration fixed: only the time offset estimated.
+TEST(Extrinsic, ZeroPriorKeepsTheExtrinsicFixed) {
+  std::mt19937 rng(35);
+  PointwiseEkf f;
+  f.reset(test::randomState(rng), 1e-2 * StateCovariance::Identity());
+  ExtrinsicModel model;
+  model.rotation_std_rad = model.translation_std_m = 0.0;
+  model.time_offset_std_s = 0.01;
+  const Extrinsic e0 = randomExtrinsic(rng);
+  f.estimateExtrinsic(e0, model);
+  for (int k = 0; k < 20; ++k) {
+    PoseExtrinsicJacobian h;
+    h << test::randomVector(rng, 1.0), test::randomVector(rng, 1.0), test::randomVector(rng, 1.0),
+        test::randomVector(rng, 1.0), test::randomVector(rng, 1.0).x();
+    f.updatePoseExtrinsicScalar(h, 0.05, 0.01);
+    f.propagate(0.005, ProcessNoise{});
+  }
+  const ExtrinsicVector d = boxminus(f.extrinsic(), e0);
+  EXPECT_LT(d.head<6>().norm(), 1e-12);
+  EXPECT_GT(std::abs(d[6]), 1e-5);
+}
+
 // A filter estimating the extrinsic, with a random correlated 24x24 covariance (the cross
 // terms with the extrinsic come from correlate() below).
 struct Augmented {
@@ -64,7 +133,9 @@ Augmented randomAugmented(std::mt19937& rng) {
   const Dense A = Dense::Random();
   Augmented a;
   a.filter.reset(test::randomState(rng), 0.01 * A * A.transpose() + 1e-3 * Dense::Identity());
-  a.filter.estimateExtrinsic(randomExtrinsic(rng), ExtrinsicModel{});
+  ExtrinsicModel model;
+  model.time_offset_std_s = 0.01;
+  a.filter.estimateExtrinsic(randomExtrinsic(rng), model);
   return a;
 }
 
@@ -96,7 +167,7 @@ void correlate(PointwiseEkf& f, std::mt19937& rng) {
   for (int k = 0; k < 5; ++k) {
     PoseExtrinsicJacobian h;
     h << test::randomVector(rng, 1.0), test::randomVector(rng, 1.0), test::randomVector(rng, 1.0),
-        test::randomVector(rng, 1.0);
+        test::randomVector(rng, 1.0), 3.0 * test::randomVector(rng, 1.0).x();
     f.updatePoseExtrinsicScalar(h, 0.0, 0.05);
     f.updateImu(f.state().omega_imu + f.state().bg, f.state().acc_imu + f.state().ba,
                 ImuMeasurementModel{});
@@ -111,10 +182,10 @@ TEST(Extrinsic, SparsePointUpdateEqualsDenseUpdate) {
     FullMatrix P = fullCovariance(a.filter);
     PoseExtrinsicJacobian h;
     h << test::randomVector(rng, 1.0), test::randomVector(rng, 1.0), test::randomVector(rng, 1.0),
-        test::randomVector(rng, 1.0);
+        test::randomVector(rng, 1.0), 3.0 * test::randomVector(rng, 1.0).x();
     FullVector h_full = FullVector::Zero();
     h_full.head<6>() = h.head<6>();
-    h_full.tail<6>() = h.tail<6>();
+    h_full.tail<kExtrinsicDim>() = h.tail<kExtrinsicDim>();
     const double r = 0.03, var = 0.01;
     const double s_dense = h_full.dot(P * h_full) + var;
     EXPECT_NEAR(a.filter.poseExtrinsicInnovationVariance(h, var), s_dense, 1e-12 * s_dense);
@@ -148,7 +219,7 @@ TEST(Extrinsic, ImuUpdateAlsoCorrectsTheCorrelatedExtrinsic) {
     dx += denseUpdate(P, hg, rg, model.gyro_noise[axis] * model.gyro_noise[axis]);
     dx += denseUpdate(P, ha, -ha.dot(dx), model.accel_noise[axis] * model.accel_noise[axis]);
   }
-  EXPECT_GT(dx.tail<6>().norm(), 1e-6);  // the test exercises the cross terms
+  EXPECT_GT(dx.tail<kExtrinsicDim>().norm(), 1e-6);  // the test exercises the cross terms
   EXPECT_LT((fullError(a.filter, before) - dx).norm(), 1e-9);
   EXPECT_LT((fullCovariance(a.filter) - P).cwiseAbs().maxCoeff(), 1e-10);
 }
@@ -159,6 +230,8 @@ TEST(Extrinsic, PropagationEqualsDenseProductWithWalkNoise) {
   ExtrinsicModel model;
   model.rotation_walk = 1e-3;
   model.translation_walk = 2e-3;
+  model.time_offset_std_s = 0.01;
+  model.time_offset_walk = 5e-4;
   a.filter.estimateExtrinsic(a.filter.extrinsic(), model);
   correlate(a.filter, rng);
   FullMatrix P = fullCovariance(a.filter);
@@ -175,6 +248,7 @@ TEST(Extrinsic, PropagationEqualsDenseProductWithWalkNoise) {
     expected(kStateDim + i, kStateDim + i) += 1e-6 * dt;
     expected(kStateDim + 3 + i, kStateDim + 3 + i) += 4e-6 * dt;
   }
+  expected(kStateDim + 6, kStateDim + 6) += 2.5e-7 * dt;
   const Extrinsic e0 = a.filter.extrinsic();
   a.filter.propagate(dt, noise);
   EXPECT_LT((fullCovariance(a.filter) - expected).cwiseAbs().maxCoeff(),

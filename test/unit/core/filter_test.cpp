@@ -65,6 +65,7 @@ TEST(ImuUpdate, SaturatedChannelIsExcludedAndCounted) {
   ImuMeasurementModel model;
   model.gyro_limit = 0.99 * 35.0;
   model.accel_limit = 0.99 * 78.0;
+  model.saturated_bound = false;  // the plain exclusion (the bound: next test)
   const Eigen::Vector3d gyro(35.0, 1.0, -2.0);  // x clipped at full scale
   const Eigen::Vector3d accel(0.0, 80.0, 9.81);  // y clipped
   const ImuUpdateResult r = ekf.updateImu(gyro, accel, model);
@@ -83,6 +84,30 @@ TEST(ImuUpdate, SaturatedChannelIsExcludedAndCounted) {
   const ImuUpdateResult r2 = all.updateImu(gyro, accel, ImuMeasurementModel{});
   EXPECT_EQ(r2.gyro_used + r2.accel_used, 6);
   EXPECT_GT(all.state().omega_imu.x(), 10.0);
+}
+
+// A clipped reading still bounds the rate: a prediction inside the range is pulled to the limit
+// (here from 10 to ~34.6 rad/s, omega and bias sharing it by their variances), one beyond the
+// range in the reading's direction is left alone, and the masks name the saturated axes.
+TEST(ImuUpdate, SaturatedReadingBoundsThePredictionFromBelow) {
+  PointwiseEkf ekf;
+  State x;
+  x.omega_imu = Eigen::Vector3d(10.0, -40.0, 0.0);
+  StateCovariance P = StateCovariance::Identity() * 1e-6;
+  for (int a = 0; a < 3; ++a) P(idx::kOmega + a, idx::kOmega + a) = 100.0;  // rate unknown
+  ekf.reset(x, P);
+  ImuMeasurementModel model;
+  model.gyro_limit = 0.99 * 35.0;
+  model.gyro_noise.setConstant(0.01);
+  const ImuUpdateResult r = ekf.updateImu(Eigen::Vector3d(35.0, -35.0, 0.0),
+                                          Eigen::Vector3d(0.0, 0.0, 9.81), model);
+  EXPECT_EQ(r.gyro_saturated, 2);
+  EXPECT_EQ(r.gyro_saturated_axes, 0b011u);
+  EXPECT_EQ(r.accel_saturated_axes, 0u);
+  EXPECT_EQ(r.bounds_applied, 1);  // x was inside the range, y already beyond it
+  EXPECT_NEAR(ekf.state().omega_imu.x() + ekf.state().bg.x(), model.gyro_limit, 0.01);
+  EXPECT_DOUBLE_EQ(ekf.state().omega_imu.y(), -40.0);
+  EXPECT_LT(ekf.covariance()(idx::kOmega, idx::kOmega), 1e-3);
 }
 
 // Noise-free IMU samples at 1 kHz, fused as measurements, reproduce the analytic trajectory.

@@ -57,5 +57,38 @@ TEST(ProcessModel, ConstantRateAndFreeFallAreExact) {
   EXPECT_LT(so3::Log(so3::Exp(x.omega_imu * t).transpose() * y.R_world_imu).norm(), 1e-9);
 }
 
+// Batched covariance propagation: 20 steps of 25 us (one laser firing after another) with a
+// 0.5 ms batch give the same mean as unbatched steps and a covariance within 1e-3 (relative,
+// largest entry) of it; an IMU update flushes what is pending first.
+TEST(ProcessModel, BatchedCovarianceMatchesStepwise) {
+  std::mt19937 rng(17);
+  for (int trial = 0; trial < 10; ++trial) {
+    const State x = test::randomState(rng);
+    Eigen::Matrix<double, kStateDim, kStateDim> A =
+        Eigen::Matrix<double, kStateDim, kStateDim>::Random();
+    const StateCovariance P0 = 1e-3 * (A * A.transpose()) + 1e-4 * StateCovariance::Identity();
+    PointwiseEkf stepwise, batched;
+    stepwise.reset(x, P0);
+    batched.reset(x, P0);
+    batched.setCovarianceBatch(5e-4);
+    const ProcessNoise noise;
+    for (int k = 0; k < 20; ++k) {
+      stepwise.propagate(25e-6, noise);
+      batched.propagate(25e-6, noise);
+    }
+    EXPECT_LT(boxminus(batched.state(), stepwise.state()).norm(), 1e-12);
+    const double scale = stepwise.covariance().cwiseAbs().maxCoeff();
+    EXPECT_LT((batched.covariance() - stepwise.covariance()).cwiseAbs().maxCoeff(), 1e-3 * scale);
+    // Half a batch is pending until the IMU update.
+    batched.propagate(2.5e-4, noise);
+    stepwise.propagate(2.5e-4, noise);
+    const ImuMeasurementModel model;
+    const Eigen::Vector3d gyro = x.omega_imu + x.bg, accel = x.acc_imu + x.ba;
+    batched.updateImu(gyro, accel, model);
+    stepwise.updateImu(gyro, accel, model);
+    EXPECT_LT((batched.covariance() - stepwise.covariance()).cwiseAbs().maxCoeff(), 1e-3 * scale);
+  }
+}
+
 }  // namespace
 }  // namespace pointwise_lio::core
