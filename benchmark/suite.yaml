@@ -24,38 +24,55 @@ targets:
   min_real_time_factor: 10.0  # data seconds per CPU second of the replay
 
 runs:
+  # The realistic suite (issue 19): the simulator's defaults are at least as hard as a real robot
+  # (docs/SIMULATOR.md: IMU presets with vibration, scale and misalignment, field imperfections,
+  # clutter, vegetation, movers, a nominal extrinsic 0.5 deg / 1 cm off, LiDAR stamps 3 ms late),
+  # and every system gets only what a user knows (the setup config + the recording's
+  # pointwise_lio.yaml: topics, nominal extrinsic, datasheet ranges and units). Three seeds each.
   - name: ouster_handheld
     title: 60 s handheld Ouster OS1-64 (512 x 10 Hz, IMU 200 Hz), campus
     simulate: {scene: campus, trajectory: handheld, lidar: ouster_os1_64, columns: 512,
-               duration: 60, seed: 1}
+               duration: 60}
+    seeds: [1, 2, 3]
     config: ouster_os1
     quick_duration: 15
 
   - name: spot_vlp16_legged
-    title: 60 s Spot-like legged VLP-16 + VectorNav, warehouse
-    simulate: {scene: warehouse, trajectory: legged, lidar: velodyne_vlp16, duration: 60, seed: 1}
+    title: 60 s Spot-like legged VLP-16 (XYZIRT) + vibrating VectorNav, warehouse
+    simulate: {scene: warehouse, trajectory: legged, lidar: velodyne_vlp16, duration: 60}
+    seeds: [1, 2, 3]
+    config: spot_vlp16_vectornav
+    quick_duration: 15
+
+  - name: spot_vlp16_xyz_rotated_imu
+    title: the same robot, cloud x,y,z only, VectorNav upside down and yawed 90 deg
+    simulate: {scene: warehouse, trajectory: legged, lidar: velodyne_vlp16, duration: 60,
+               cloud_fields: xyz, imu_mount: upside_down_yaw90}
+    seeds: [1, 2, 3]
     config: spot_vlp16_vectornav
     quick_duration: 15
 
   - name: avia_drone
-    title: 40 s Livox Avia drone flight (accel in g), campus
+    title: 40 s Livox Avia drone flight (CustomMsg, accel in g, rotor vibration), campus
     simulate: {scene: campus, trajectory: drone, lidar: livox_avia, accel_in_g: true,
-               duration: 40, seed: 1}
+               livox_custom_msg: true, livox_driver: 1, duration: 40}
+    seeds: [1, 2, 3]
     config: livox_avia
     quick_duration: 15
 
   - name: avia_aggressive
-    title: 30 s Avia, spins to 60 rad/s, gyro clipped at 35 rad/s, accel in g
+    title: 30 s Avia, spins to 60 rad/s, gyro clipped at 35 rad/s (CustomMsg, accel in g)
     simulate: {scene: campus, trajectory: aggressive, lidar: livox_avia, accel_in_g: true,
-               gyro_range: 35, duration: 30, seed: 1}
+               gyro_range: 35, livox_custom_msg: true, livox_driver: 1, duration: 30}
+    seeds: [1, 2, 3]
     config: livox_avia
     quick_duration: 15
-    target: {tracked_ate_m: 0.25}   # the bound test/regression/aggressive_test.cpp asserts
+    target: {tracked_ate_m: 0.05}   # issue 19: the aggressive case <= 0.05 m
 
   - name: avia_aggressive_nocheck
     title: the same recording with imu/saturation_check=false (comparison)
     simulate: {scene: campus, trajectory: aggressive, lidar: livox_avia, accel_in_g: true,
-               gyro_range: 35, duration: 30, seed: 1}
+               gyro_range: 35, livox_custom_msg: true, livox_driver: 1, duration: 30, seed: 1}
     config: livox_avia
     set: [imu/saturation_check=false]
     quick_duration: 15
@@ -64,14 +81,15 @@ runs:
   - name: mid360_handheld
     title: 60 s handheld Livox Mid-360 (CustomMsg, accel in g), warehouse
     simulate: {scene: warehouse, trajectory: handheld, lidar: livox_mid360, accel_in_g: true,
-               livox_custom_msg: true, duration: 60, seed: 1}
+               livox_custom_msg: true, duration: 60}
+    seeds: [1, 2, 3]
     config: livox_mid360
     quick_duration: 15
 
   - name: corridor
     title: 60 s handheld VLP-16 in a 120 m corridor (degenerate along its axis)
-    simulate: {scene: corridor, trajectory: handheld, lidar: velodyne_vlp16, duration: 60,
-               seed: 1}
+    simulate: {scene: corridor, trajectory: handheld, lidar: velodyne_vlp16, duration: 60}
+    seeds: [1, 2, 3]
     config: velodyne_vlp16
     quick_duration: 15
 

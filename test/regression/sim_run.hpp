@@ -146,16 +146,17 @@ inline RunScore runPipeline(const sim::Recording& rec, const core::PipelineConfi
   return score;
 }
 
-/// The estimator configuration matching a simulated recording's sensors (the extrinsic the
-/// simulator actually used, its clock offset, IMU ranges and units).
+/// The estimator configuration a user of these sensors would write: the NOMINAL extrinsic
+/// (what the user is given, not the true one), the datasheet IMU ranges and the accel unit; no
+/// noise and no clock offset (the user does not know them; the truth is for scoring only).
 inline core::PipelineConfig configFor(const sim::Recording& rec) {
   const sim::SimConfig& sc = rec.config;
   core::PipelineConfig c;
-  const Eigen::Matrix3d R = rec.q_imu_lidar.toRotationMatrix();
-  c.lidar.extrinsic_translation = {rec.p_imu_lidar.x(), rec.p_imu_lidar.y(), rec.p_imu_lidar.z()};
+  const Eigen::Matrix3d R = rec.q_imu_lidar_nominal.toRotationMatrix();
+  const Eigen::Vector3d& p = rec.p_imu_lidar_nominal;
+  c.lidar.extrinsic_translation = {p.x(), p.y(), p.z()};
   c.lidar.extrinsic_rotation = {R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1),
                                 R(1, 2), R(2, 0), R(2, 1), R(2, 2)};
-  c.lidar.time_offset_s = -sc.lidar_time_offset_s;
   c.imu.gyro_range_rad_s = sc.gyro_range_rad_s;
   c.imu.accel_range_m_s2 = sc.accel_range_m_s2;
   c.imu.accel_unit = sc.accel_in_g ? "g" : "m/s^2";
