@@ -32,6 +32,8 @@ function(pwlio_add_gtest name)
     pwlio_target_warnings(${name})
     target_compile_definitions(${name} PRIVATE
       PWLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    # test/common: headers every test may use (real_data.hpp: the shared real recordings).
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/test/common)
   endif()
 endfunction()
 

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
 
 #include "pointwise_lio/core/so3.hpp"
 #include "real_data.hpp"
@@ -33,13 +34,15 @@ TEST(Initializer, GravityAlignedRotationHasZeroYawAndMapsForceUp) {
   }
 }
 
-// EuRoC MH_01 starts at rest: tolerance 4e-3 rad/s per gyro-bias axis against the ground truth
-// bias, 1 degree on the gravity direction (the accelerometer bias alone tilts it by ~0.6 deg).
+// EuRoC MH_01 starts at rest: the gyro bias against the ground truth's and the gravity direction
+// against its attitude. Measured: 1.91e-3 rad/s on the worst axis, 0.43 deg (the horizontal
+// accelerometer bias, not observable at rest, tilts it); bounds at 2x.
 TEST(Initializer, StaticInitOnRealEurocImuMatchesGroundTruth) {
-  const std::string dir = test::realDataDir() + "/imu/euroc_mh01";
-  const auto imu = test::readCsv(dir + "/imu0.csv");
-  const auto gt = test::readCsv(dir + "/gt0.csv");
-  if (imu.empty() || gt.empty()) GTEST_SKIP() << "EuRoC IMU data not found under " << dir;
+  PWLIO_REQUIRE_REAL_CLIP(imu_csv, "imu/euroc_mh01/imu0.csv");
+  PWLIO_REQUIRE_REAL_CLIP(gt_csv, "imu/euroc_mh01/gt0.csv");
+  const auto imu = test::readCsv(imu_csv);
+  const auto gt = test::readCsv(gt_csv);
+  ASSERT_FALSE(imu.empty() || gt.empty()) << "no rows in " << imu_csv << " or " << gt_csv;
   ImuConfig imu_config;  // accel_unit auto
   InitConfig init_config;
   init_config.static_duration_s = 1.0;
@@ -53,14 +56,19 @@ TEST(Initializer, StaticInitOnRealEurocImuMatchesGroundTruth) {
   EXPECT_TRUE(init.status().static_start) << init.status().message;
   EXPECT_EQ(init.status().accel_unit, "m/s^2");
   const Eigen::Vector3d bg_gt(gt[0][11], gt[0][12], gt[0][13]);
-  EXPECT_LT((init.state().bg - bg_gt).cwiseAbs().maxCoeff(), 4e-3)
+  EXPECT_LT((init.state().bg - bg_gt).cwiseAbs().maxCoeff(), 3.8e-3)
       << "estimated " << init.state().bg.transpose() << " truth " << bg_gt.transpose();
   const Eigen::Quaterniond q_gt(gt[0][4], gt[0][5], gt[0][6], gt[0][7]);
   const Eigen::Vector3d up_imu_gt = q_gt.toRotationMatrix().transpose() * Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d up_imu_est =
       init.state().R_world_imu.transpose() * Eigen::Vector3d::UnitZ();
   const double angle = std::acos(std::clamp(up_imu_gt.dot(up_imu_est), -1.0, 1.0));
-  EXPECT_LT(angle, M_PI / 180.0) << "gravity direction error " << angle * 180 / M_PI << " deg";
+  EXPECT_LT(angle, 0.86 * M_PI / 180.0) << "gravity direction error " << angle * 180 / M_PI << " deg";
+  const Eigen::Vector3d ba_gt(gt[0][14], gt[0][15], gt[0][16]);
+  std::printf("[figures] EuRoC MH_01 static start: gyro bias error %.5f rad/s (max axis), gravity "
+              "direction %.3f deg, accel bias along gravity %.4f (truth %.4f) m/s^2\n",
+              (init.state().bg - bg_gt).cwiseAbs().maxCoeff(), angle * 180 / M_PI,
+              init.state().ba.dot(up_imu_est), ba_gt.dot(up_imu_gt));
 }
 
 // At rest |f| = |g|, so the accel bias component along gravity is observed by the static window
@@ -91,9 +99,9 @@ TEST(Initializer, StaticStartEstimatesTheAccelBiasAlongGravity) {
 }
 
 TEST(Initializer, DetectsAccelUnitOnRealXimuLog) {
-  const std::string path = test::realDataDir() + "/imu/ximu/sensor_data.csv";
+  PWLIO_REQUIRE_REAL_CLIP(path, "imu/ximu/sensor_data.csv");
   const auto rows = test::readCsv(path);
-  if (rows.empty()) GTEST_SKIP() << "x-IMU log not found: " << path;
+  ASSERT_FALSE(rows.empty()) << "no rows in " << path;
   for (double factor : {1.0, 9.81}) {  // as logged (g), and converted to m/s^2
     Initializer init(ImuConfig{}, InitConfig{});
     for (std::size_t i = 0; i < rows.size() && !init.initialized(); ++i) {

@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 #include <rosbag/bag.h>
 #include <sensor_msgs/Imu.h>
-#include <sys/stat.h>
 
 #include <algorithm>
 #include <cmath>
@@ -17,19 +16,10 @@
 
 #include "pointwise_lio/ros/livox_custom_msg.hpp"
 #include "pointwise_lio/ros/params.hpp"
+#include "real_data.hpp"
 
 namespace pointwise_lio::ros1 {
 namespace {
-
-std::string realDataDir() {
-  const char* env = std::getenv("PWLIO_REAL_DATA");
-  return env ? env : std::string(PWLIO_SOURCE_DIR) + "/../shared/data/real";
-}
-
-bool exists(const std::string& path) {
-  struct stat info {};
-  return ::stat(path.c_str(), &info) == 0;
-}
 
 std::string readFile(const std::string& path) {
   std::ifstream in(path);
@@ -222,8 +212,7 @@ TEST(OfflineRunner, StreamedTrajectoryIsCompleteAndRepeatable) {
 }
 
 TEST(OfflineRunner, MissingTopicNamesTheTopicsInTheBag) {
-  const std::string bag = realDataDir() + "/ouster/os0_32_1scan.bag";
-  if (!exists(bag)) GTEST_SKIP() << "real recordings not found in " << realDataDir();
+  PWLIO_REQUIRE_REAL_CLIP(bag, "ouster/os0_32_1scan.bag");
   RunnerOptions options;
   options.bag_path = bag;
   options.output_dir = ::testing::TempDir() + "/pwlio_runner_missing";
@@ -238,8 +227,7 @@ TEST(OfflineRunner, MissingTopicNamesTheTopicsInTheBag) {
 }
 
 TEST(OfflineRunner, RealOusterBagClockMismatchAndReceiveTime) {
-  const std::string bag = realDataDir() + "/ouster/os1_64_driver_2scans.bag";
-  if (!exists(bag)) GTEST_SKIP() << "real recordings not found in " << realDataDir();
+  PWLIO_REQUIRE_REAL_CLIP(bag, "ouster/os1_64_driver_2scans.bag");
   RunnerOptions options;
   options.bag_path = bag;
   options.output_dir = ::testing::TempDir() + "/pwlio_runner_os1";

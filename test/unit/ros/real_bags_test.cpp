@@ -6,25 +6,15 @@
 #include <rosbag/view.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
-#include <sys/stat.h>
 
 #include <cstdlib>
 
 #include "pointwise_lio/ros/cloud_adapter.hpp"
 #include "pointwise_lio/ros/imu_adapter.hpp"
+#include "real_data.hpp"
 
 namespace pointwise_lio::ros1 {
 namespace {
-
-std::string realDataDir() {
-  const char* env = std::getenv("PWLIO_REAL_DATA");
-  return env ? env : std::string(PWLIO_SOURCE_DIR) + "/../shared/data/real";
-}
-
-bool exists(const std::string& path) {
-  struct stat info {};
-  return ::stat(path.c_str(), &info) == 0;
-}
 
 struct BagCase {
   std::string file;
@@ -46,7 +36,13 @@ const std::vector<BagCase> kBags = {
      1024},
 };
 
-std::string bagPath(const BagCase& c) { return realDataDir() + "/ouster/" + c.file; }
+std::string bagPath(const BagCase& c) { return test::realDataDir() + "/ouster/" + c.file; }
+
+/// Ends the test (a failure in CI, a skip elsewhere) unless every clip of kBags is there.
+#define REQUIRE_ALL_CLIPS()                                                   \
+  for (const BagCase& c : kBags) {                                          \
+    PWLIO_REQUIRE_REAL_CLIP(clip_path, "ouster/" + c.file);                 \
+  }
 
 // Checks one converted cloud against the raw message: same valid points in the same order, times
 // = header + t ns, non-decreasing along each row (ring), within one 0.1 s sweep.
@@ -80,10 +76,7 @@ void checkCloud(const sensor_msgs::PointCloud2& msg, const CloudResult& r) {
 }
 
 TEST(RealOusterBags, EveryCloudParsesWithRelativeNanosecondTimes) {
-  if (!exists(realDataDir() + "/ouster")) {
-    GTEST_SKIP() << "real recordings not found in " << realDataDir()
-                 << "/ouster (set PWLIO_REAL_DATA)";
-  }
+  REQUIRE_ALL_CLIPS();
   for (const auto& c : kBags) {
     SCOPED_TRACE(c.file);
     rosbag::Bag bag(bagPath(c), rosbag::bagmode::Read);
@@ -144,10 +137,7 @@ ClockCheck clockCheck(const BagCase& c, bool record_time) {
 }
 
 TEST(RealOusterBags, ClockMismatchIsDetectedAndReceiveTimeFixesIt) {
-  if (!exists(realDataDir() + "/ouster")) {
-    GTEST_SKIP() << "real recordings not found in " << realDataDir()
-                 << "/ouster (set PWLIO_REAL_DATA)";
-  }
+  REQUIRE_ALL_CLIPS();
   const ClockCheck header = clockCheck(kBags[0], false);
   ASSERT_TRUE(header.decided);
   EXPECT_TRUE(header.mismatch);
