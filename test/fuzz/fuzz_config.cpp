@@ -2,14 +2,13 @@
 // validation, exactly as run_bag and the node load a configuration, then the start-up listing
 // and the CloudAdapter built from the loaded settings. A refused configuration must be refused
 // with ParamError or core::ConfigError (both name the parameter); any other exception is a
-// finding: reported once per message text, and fatal with PWLIO_FUZZ_STRICT=1.
+// finding: printed as "finding: ..." and fatal (the input is kept as a crash).
 // A first line "#set name=value" is also applied as a command-line override (--set).
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <set>
 #include <string>
 
 #include "pointwise_lio/core/config.hpp"
@@ -47,16 +46,11 @@ void loadLikeTheRunner(const std::string& text) {
   r1::CloudAdapter adapter(input.cloud, pipeline.lidar.min_range_m, pipeline.lidar.max_range_m);
 }
 
-void reportOnce(const char* kind, const std::string& what) {
-  static std::set<std::string> seen;
-  if (std::getenv("PWLIO_FUZZ_STRICT") != nullptr) {
-    std::fprintf(stderr, "config loader threw %s: %s\n", kind, what.c_str());
-    std::abort();
-  }
-  if (seen.size() < 20 && seen.insert(what).second) {
-    std::fprintf(stderr, "finding: config loader threw %s (not ParamError/ConfigError): %s\n",
-                 kind, what.c_str());
-  }
+/// A finding is fatal: the input is kept as a crash and scripts/fuzz fails (docs/SANITIZERS.md).
+[[noreturn]] void report(const char* kind, const std::string& what) {
+  std::fprintf(stderr, "finding: config loader threw %s (not ParamError/ConfigError): %s\n", kind,
+               what.c_str());
+  std::abort();
 }
 
 }  // namespace
@@ -68,9 +62,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const r1::ParamError&) {
   } catch (const core::ConfigError&) {
   } catch (const YAML::Exception& e) {
-    reportOnce("YAML::Exception", e.what());
+    report("YAML::Exception", e.what());
   } catch (const std::exception& e) {
-    reportOnce("std::exception", e.what());
+    report("std::exception", e.what());
   }
   return 0;
 }
