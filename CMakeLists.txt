@@ -45,4 +45,5 @@ endif()
 if(NOT PWLIO_CORE_ONLY)
   include(cmake/ros.cmake)        # pointwise_lio_ros adapters + the offline runner
   include(cmake/node.cmake OPTIONAL)  # LioNode: nodelet, node, launch checks, rostests
+  include(cmake/regression_bags.cmake)  # bag regression suite + the live bag rostest
 endif()
