@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Log.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_srvs/Trigger.h>
@@ -185,51 +186,64 @@ TEST_F(BadInput, NodeSurvivesAndReports) {
   }
   ros::WallDuration(1.0).sleep();
 
-  // 2. Bad PointCloud2 messages, then valid sweeps.
-  std::vector<sensor_msgs::PointCloud2> bad;
-  bad.push_back(cloud(kXyzT, 0));                                        // empty
-  bad.push_back(cloud({{"x", PointField::FLOAT32}, {"y", PointField::FLOAT32}}, 100));  // no z
+  // 2. Bad PointCloud2 messages, one at a time: each of them must be refused with its reason,
+  //    except the random bytes, which may be read (a few random points are valid; #14).
+  struct Bad {
+    sensor_msgs::PointCloud2 msg;
+    const char* what;
+    const char* reason;  ///< text the refusal must contain; nullptr: refused or read
+  };
+  std::vector<Bad> bad;
+  bad.push_back({cloud(kXyzT, 0), "empty", "empty cloud"});
+  bad.push_back({cloud({{"x", PointField::FLOAT32}, {"y", PointField::FLOAT32}}, 100), "no z",
+                 "cloud has no x, y, z fields (fields: x"});
   sensor_msgs::PointCloud2 nan_cloud = cloud(kXyzT, 500);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   for (std::size_t i = 0; i < 500; ++i) std::memcpy(&nan_cloud.data[i * 16], &nan, 4);
-  bad.push_back(nan_cloud);                                              // NaN
+  bad.push_back({nan_cloud, "NaN x", "all 500 points are NaN, Inf or zero"});
   sensor_msgs::PointCloud2 random_cloud = cloud(kXyzT, 2000);
   std::mt19937 rng(11);
   for (auto& byte : random_cloud.data) byte = static_cast<std::uint8_t>(rng());
-  bad.push_back(random_cloud);                                           // random bytes
+  bad.push_back({random_cloud, "random bytes", nullptr});
   sensor_msgs::PointCloud2 truncated = cloud(kXyzT, 1000);
   truncated.data.resize(truncated.data.size() / 2);
-  bad.push_back(truncated);                                              // data too short
-  bad.push_back(cloud({{"x", PointField::FLOAT32}, {"y", PointField::FLOAT32},
-                       {"z", PointField::INT8}}, 100));                  // z of the wrong type
-  const long refused_wrong_type = value("clouds refused");
-  const long received_before = value("clouds received");
+  bad.push_back({truncated, "truncated data", "data size"});
+  bad.push_back({cloud({{"x", PointField::FLOAT32}, {"y", PointField::FLOAT32},
+                        {"z", PointField::INT8}}, 100),
+                 "int8 z, all zero", "all 100 points are NaN, Inf or zero"});
   const long scans_before = value("scans processed");
+  std::size_t must_refuse = 0, refused_of_those = 0;
   {
     ros::Publisher pub = connectedPublisher<sensor_msgs::PointCloud2>("/points");
-    for (auto& msg : bad) {
-      msg.header.stamp = ros::Time::now();
-      pub.publish(msg);
-      ros::WallDuration(0.2).sleep();
-      std::printf("after bad cloud %zu: refused %ld, last error: %s\n", &msg - bad.data(),
-                  value("clouds refused"), text("last cloud error").c_str());
+    for (Bad& b : bad) {
+      const long received = value("clouds received"), refused = value("clouds refused");
+      b.msg.header.stamp = ros::Time::now();
+      pub.publish(b.msg);
+      ASSERT_TRUE(waitFor([&] { return value("clouds received") > received; }, 10.0))
+          << "the " << b.what << " cloud did not arrive";
+      const bool was_refused = value("clouds refused") > refused;
+      const std::string error = text("last cloud error");
+      std::printf("bad cloud (%s): %s%s\n", b.what, was_refused ? "refused: " : "read",
+                  was_refused ? error.c_str() : "");
+      if (b.reason == nullptr) continue;
+      ++must_refuse;
+      refused_of_those += was_refused;
+      EXPECT_TRUE(was_refused) << "the " << b.what << " cloud was not refused";
+      if (was_refused) {
+        EXPECT_NE(error.find(b.reason), std::string::npos)
+            << "the " << b.what << " cloud: '" << error << "' does not say '" << b.reason << "'";
+      }
     }
     for (int i = 0; i < 5; ++i) {
       pub.publish(validCloud());
       ros::WallDuration(0.1).sleep();
     }
   }
-  const long sent = static_cast<long>(bad.size()) + 5;
-  ASSERT_TRUE(waitFor([&] { return value("clouds received") >= received_before + sent; }, 10.0))
-      << "diagnostics report " << value("clouds received") - received_before << " clouds of "
-      << sent;
-  ros::WallDuration(1.5).sleep();  // one more diagnostics period
-  const long refused = value("clouds refused") - refused_wrong_type;
-  std::printf("refused %ld of %ld PointCloud2 messages; scans processed %ld -> %ld\n", refused,
-              sent, scans_before, value("scans processed"));
-  EXPECT_GE(refused, 2) << "missing z and truncated data must be refused";
-  EXPECT_LE(refused, static_cast<long>(bad.size())) << "valid clouds were refused";
-  EXPECT_GE(value("scans processed"), scans_before + 3) << "valid sweeps were not processed";
+  std::printf("refused %zu of the %zu clouds that must be refused; scans processed %ld -> %ld\n",
+              refused_of_those, must_refuse, scans_before, value("scans processed"));
+  EXPECT_EQ(refused_of_those, must_refuse);
+  ASSERT_TRUE(waitFor([&] { return value("scans processed") >= scans_before + 3; }, 10.0))
+      << "valid sweeps were not processed";
 
   // Alive: odometry keeps coming and the services answer.
   const std::size_t odometry_before = odometry_;
@@ -299,6 +313,58 @@ TEST_F(BadInput, ClockJumpBackResetsAndCarriesOn) {
   publishFor(2.0, 10.0);
   EXPECT_GT(odometry, before + 100) << "no odometry after the reset";
   EXPECT_EQ(non_finite, 0u);
+}
+
+
+// An input silent for node/input_timeout (2 s): the node warns on /rosout every 5 s, naming the
+// silent topic and the topics that carry its type (docs/ROBUSTNESS.md #44). The fourth node
+// subscribes to /imu_silent and /points_silent, where nothing is published; an Imu and a
+// PointCloud2 publisher on other topics must be named as the candidates.
+TEST_F(BadInput, SilentInputsAreWarnedWithTheTopicsOfTheirType) {
+  const std::string node = "/pointwise_lio_silent";
+  struct Warning {
+    double wall_s;
+    std::string text;
+  };
+  std::mutex mutex;
+  std::vector<Warning> warnings;
+  ros::Subscriber sub = nh_.subscribe<rosgraph_msgs::Log>(
+      "/rosout", 100, [&](const rosgraph_msgs::Log::ConstPtr& log) {
+        if (log->name != node || log->level != rosgraph_msgs::Log::WARN) return;
+        std::lock_guard<std::mutex> lock(mutex);
+        warnings.push_back({ros::WallTime::now().toSec(), log->msg});
+      });
+  ros::Publisher other_imu = nh_.advertise<sensor_msgs::Imu>("/imu_elsewhere", 1);
+  ros::Publisher other_cloud = nh_.advertise<sensor_msgs::PointCloud2>("/points_elsewhere", 1);
+  // Only warnings made once the master knows both publishers.
+  const double t_known = ros::WallTime::now().toSec() + 0.5;
+  auto count = [&](const std::string& text) {
+    std::lock_guard<std::mutex> lock(mutex);
+    std::size_t n = 0;
+    for (const Warning& w : warnings) {
+      n += w.wall_s > t_known && w.text.find(text) != std::string::npos;
+    }
+    return n;
+  };
+  const std::string cloud = "no point cloud on /points_silent for";
+  const std::string imu = "no sensor_msgs/Imu on /imu_silent for";
+  ASSERT_TRUE(waitFor([&] { return count(cloud) >= 2 && count(imu) >= 2; }, 20.0))
+      << count(cloud) << " cloud and " << count(imu) << " IMU silence warnings";
+  std::lock_guard<std::mutex> lock(mutex);
+  std::vector<double> cloud_times;
+  for (const Warning& w : warnings) {
+    std::printf("silence warning: %s\n", w.text.c_str());
+    if (w.wall_s <= t_known || w.text.find(cloud) == std::string::npos) continue;
+    cloud_times.push_back(w.wall_s);
+    EXPECT_NE(w.text.find("/points_elsewhere"), std::string::npos) << w.text;
+  }
+  for (const Warning& w : warnings) {
+    if (w.wall_s > t_known && w.text.find(imu) != std::string::npos) {
+      EXPECT_NE(w.text.find("/imu_elsewhere"), std::string::npos) << w.text;
+    }
+  }
+  EXPECT_GT(cloud_times[1] - cloud_times[0], 4.5) << "warned more often than every 5 s";
+  EXPECT_LT(cloud_times[1] - cloud_times[0], 6.5) << "not repeated every 5 s";
 }
 
 }  // namespace

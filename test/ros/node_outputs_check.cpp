@@ -102,10 +102,10 @@ TEST_F(NodeOutputs, OdometryTfMapAndServices) {
   const auto position = pointwise_lio::test::positionError(odometry, scene);
   const double rms = position.rms_m, max_error = position.max_m;
   std::printf("odometry position error: rms %.3f m, max %.3f m\n", rms, max_error);
-  // Offline (run_bag) on the same recording: rms 0.016 m, max 0.034 m; the margin covers
-  // real-time playback on a loaded machine.
-  EXPECT_LT(rms, 0.06);
-  EXPECT_LT(max_error, 0.15);
+  // Measured through the live node (node and nodelet, at 1x and at 0.3x, machine loaded):
+  // rms 0.021 m, max 0.027 m in every run (offline run_bag: rms 0.016 m, max 0.034 m); 2x.
+  EXPECT_LT(rms, 0.04);
+  EXPECT_LT(max_error, 0.054);
   const auto& covariance = odometry.back().pose.covariance;
   for (int i = 0; i < 6; ++i) EXPECT_GT(covariance[i * 7], 0.0) << "pose covariance diagonal " << i;
 

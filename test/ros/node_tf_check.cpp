@@ -117,9 +117,10 @@ TEST_F(NodeTf, WaitsForTheExtrinsicThenUsesIt) {
   const double rms = position.rms_m, max_error = position.max_m;
   std::printf("odometry position error with the extrinsic from TF: rms %.3f m, max %.3f m\n", rms,
               max_error);
-  // The same bounds as node.test, where the extrinsic comes from the parameters.
-  EXPECT_LT(rms, 0.06);
-  EXPECT_LT(max_error, 0.15);
+  // The same bounds as node.test, where the extrinsic comes from the parameters (measured here:
+  // rms 0.019 m, max 0.027 m).
+  EXPECT_LT(rms, 0.04);
+  EXPECT_LT(max_error, 0.054);
 
   // TF: the node adds base_link -> imu_link, and leaves imu_link -> lidar_link to its owner.
   // No timeouts here: they count sim time, which has stopped with the recording.
