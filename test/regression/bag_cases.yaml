@@ -19,15 +19,15 @@ simulated:
     seeds: [1, 2, 3, 4, 5]
 
   - name: legged_vlp16_xyzir
-    about: Spot + VLP-16 (velodyne XYZIR, no time field) + VectorNav trotting in the warehouse, vibrating noisy IMU
+    about: Spot + VLP-16 (velodyne XYZIR, no time field) + VectorNav trotting in the warehouse (simulator default: legged_vibrating IMU, calibration errors, clutter, movers)
     setup: spot_vlp16_vectornav
-    simulate: --scene warehouse --trajectory legged --lidar velodyne_vlp16 --duration 30 --gyro-noise 0.07 --accel-noise 0.7 --no-time-field --compression lz4
+    simulate: --scene warehouse --trajectory legged --lidar velodyne_vlp16 --duration 30 --no-time-field --compression lz4
     seeds: [1, 2, 3, 4, 5]
 
   - name: legged_vlp16_xyz_only
-    about: Spot's custom driver, x y z only (no ring, no time)
+    about: Spot's custom driver, x y z only (no ring, no time), VectorNav mounted upside down and yawed 90 deg
     setup: spot_vlp16_vectornav
-    simulate: --scene warehouse --trajectory legged --lidar velodyne_vlp16 --duration 30 --gyro-noise 0.07 --accel-noise 0.7 --cloud-fields xyz --compression lz4
+    simulate: --scene warehouse --trajectory legged --lidar velodyne_vlp16 --duration 30 --cloud-fields xyz --imu-mount upside_down_yaw90 --compression lz4
     requires_option: --cloud-fields
     seeds: [1, 2, 3, 4, 5]
 
@@ -50,10 +50,16 @@ simulated:
     seeds: [1, 2, 3, 4, 5]
 
   - name: aggressive_avia_custom_msg
-    about: Livox Avia (livox_ros_driver/CustomMsg) spun to 60 rad/s, gyro and accelerometer saturating
+    about: Livox Avia (livox_ros_driver/CustomMsg) spun to 60 rad/s, gyro clipped at 35 rad/s, accelerometer saturating
     setup: livox_avia
-    simulate: --scene campus --trajectory aggressive --lidar livox_avia --accel-in-g --livox-custom-msg --livox-driver 1 --duration 30 --compression lz4
+    simulate: --scene campus --trajectory aggressive --lidar livox_avia --accel-in-g --gyro-range 35 --livox-custom-msg --livox-driver 1 --duration 30 --compression lz4
     seeds: [1, 2, 3, 4, 5]
+
+  - name: legged_stand_then_trot_100hz
+    about: Spot stands 2 s, then trots (issue 17); VLP-16 XYZIRT, a 100 Hz vibrating IMU, the start must not jump
+    setup: spot_vlp16_vectornav
+    simulate: --scene campus --trajectory legged --lidar velodyne_vlp16 --static-start 2 --imu-rate 100 --duration 30 --compression lz4
+    seeds: [1, 2, 3]
 
 # The case and seed test/ros/bag_live.test also replays live (roslaunch + rosbag play).
 live:
