@@ -6,7 +6,7 @@ import shlex
 import sys
 import time
 
-from . import document, loops, plots, report, runner
+from . import document, live, loops, plots, report, runner
 from .figures import run_figures
 from .peer_bench import PeerBench
 from .peers import by_keys
@@ -111,6 +111,12 @@ def main(argv, root):
                               args.reuse_runs, log)
         except ValueError as e:
             print("error: --peers: {}".format(e), file=sys.stderr)
+            return 2
+        try:
+            live.preflight(live.tool_env(os.environ["PWLIO_WS"]))
+        except live.LiveError as e:
+            print("error: {} (or pass --no-peers to skip the live runs)".format(e),
+                  file=sys.stderr)
             return 2
     results, recordings, start = [], [], time.monotonic()
     for run in runs:

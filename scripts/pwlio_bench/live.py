@@ -2,10 +2,13 @@
 the odometry node, `rosbag play --clock` at 1x, the odometry topic recorded to TUM; the node's
 processes (the launched ones, not roslaunch itself) sampled in /proc until they exit."""
 import os
+import shutil
 import signal
 import socket
 import subprocess
 import time
+
+from . import odom_recorder
 
 SAMPLE_PERIOD_S = 0.5
 CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
@@ -16,10 +19,51 @@ IDLE_WINDOW_S = 1.0      # and until no odometry arrived for this long
 SETTLE_MAX_S = 120.0     # (a node that fell behind on a loaded machine catches up; a busy-
                          # polling node such as FAST-LIO's 5 kHz loop is never CPU-idle)
 STOP_TIMEOUT_S = 20.0
+# The ROS tools a live run starts and the Debian 12 package of each (scripts/setup installs them).
+TOOL_PACKAGES = (("roscore", "python3-roslaunch"), ("roslaunch", "python3-roslaunch"),
+                 ("rosparam", "python3-rosparam"), ("rosbag", "python3-rosbag"))
 
 
 class LiveError(Exception):
     pass
+
+
+def tool_env(ws):
+    """The environment the live runs' tools see: the workspace's once it is built (ours is built
+    on demand by the first run_bag), else this process's with Debian's /usr/bin first."""
+    if os.path.exists(os.path.join(ws, "devel", "setup.bash")):
+        return workspace_env(ws)
+    return dict(os.environ, PATH="/usr/bin:/bin:" + os.environ.get("PATH", ""))
+
+
+def preflight(env):
+    """Raises LiveError naming every missing tool or Python module (and its Debian package)
+    a live run needs: the ROS tools it starts and the imports of the odometry recorder."""
+    problems = ["'{}' not found in PATH: install the Debian package {}".format(tool, pkg)
+                for tool, pkg in TOOL_PACKAGES if shutil.which(tool, path=env.get("PATH"))
+                is None]
+    r = subprocess.run(["/usr/bin/python3", RECORDER, "--check"], env=env, text=True,
+                       stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    if r.returncode != 0:
+        problems.append(r.stderr.strip().replace("odom_recorder: ", "odometry recorder: ") or
+                        "the odometry recorder's import check failed ({})".format(r.returncode))
+    if problems:
+        raise LiveError("a live run cannot start: " + "; ".join(problems) +
+                        " (scripts/setup installs them all)")
+
+
+def _recorder_died(rec, log_path):
+    """LiveError text for an odometry recorder that exited, with the last line of its log."""
+    try:
+        with open(log_path, "r", encoding="utf-8") as f:
+            lines = [line.strip() for line in f if line.strip()]
+    except OSError:
+        lines = []
+    hint = lines[-1] if lines else "no output"
+    if rec.returncode == odom_recorder.MISSING_EXIT:
+        return "a live run cannot start: " + hint.replace("odom_recorder: ", "")
+    return "the odometry recorder exited ({}): {} (see {})".format(rec.returncode, hint,
+                                                                  log_path)
 
 
 def free_port():
@@ -186,9 +230,9 @@ def run_live(launch_args, env, bag, topics, odom_topic, output, rate=1.0, log=pr
         _wait_master(env, core)
         subprocess.run(["rosparam", "set", "/use_sim_time", "true"], env=env, check=True,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        rec_log = os.path.join(output, "recorder.log")
         rec, _ = _start(["/usr/bin/python3", RECORDER, "--topic", odom_topic, "--output",
-                         os.path.join(output, "odometry_raw.tum")], env,
-                        os.path.join(output, "recorder.log"))
+                         os.path.join(output, "odometry_raw.tum")], env, rec_log)
         started.append(rec)
         node, _ = _start(["roslaunch", "--wait"] + list(launch_args), env,
                          os.path.join(output, "node.log"))
@@ -196,6 +240,8 @@ def run_live(launch_args, env, bag, topics, odom_topic, output, rate=1.0, log=pr
         sampler = ProcessSampler(node.pid)
         end = time.monotonic() + START_TIMEOUT_S
         while not _subscribed(env, topics):
+            if rec.poll() is not None:
+                raise LiveError(_recorder_died(rec, rec_log))
             if node.poll() is not None or time.monotonic() > end:
                 raise LiveError("the node did not subscribe to {} within {:.0f} s (see {})"
                                 .format(", ".join(topics), START_TIMEOUT_S,
@@ -215,6 +261,8 @@ def run_live(launch_args, env, bag, topics, odom_topic, output, rate=1.0, log=pr
                 break
             time.sleep(SAMPLE_PERIOD_S)
         result["bag_wall_s"] = time.monotonic() - t0
+        if rec.poll() is not None:
+            raise LiveError(_recorder_died(rec, rec_log))
         if data_end is not None:
             # a little after the last message, so the clock never goes back
             clock, _ = _start(["/usr/bin/python3", RECORDER, "--clock-from",

@@ -22,6 +22,12 @@ def _finish(col, recording, traj_path, setup, T_imu_body, output):
     return col
 
 
+def replayed(res):
+    """True when run_live got as far as replaying the bag (a run that could not start did not:
+    its error is the figure, not whatever the node wrote on shutdown)."""
+    return "bag_wall_s" in res
+
+
 def reevaluate(col, recording, output, key):
     """The figures of a saved live run recomputed from its trajectory file (--reuse-runs)."""
     if col.get("status") != "ok":
@@ -77,7 +83,8 @@ def run_peer(peer, ws, recording, output, rate, log):
                         [setup.lidar_topic, setup.imu_topic], peer.odom_topic, output, rate, log,
                         setup.start_time_s + setup.duration_s)
     col.update({k: v for k, v in res.items() if k != "error"})
-    if res["error"] and not os.path.exists(os.path.join(output, "odometry_raw.tum")):
+    if res["error"] and (not replayed(res) or
+                         not os.path.exists(os.path.join(output, "odometry_raw.tum"))):
         col["status"] = "failed: " + res["error"]
         return col
     if res["error"]:
@@ -125,7 +132,7 @@ def run_ours_live(root, ws, recording, config, output, rate, log, overrides=()):
                         [setup.lidar_topic, setup.imu_topic], "/pointwise_lio/odometry", output,
                         rate, log, setup.start_time_s + setup.duration_s)
     col.update({k: v for k, v in res.items() if k != "error"})
-    if not os.path.exists(traj):
+    if (res["error"] and not replayed(res)) or not os.path.exists(traj):
         col["status"] = "failed: " + (res["error"] or "no trajectory.tum written on shutdown")
         return col
     if res["error"]:
