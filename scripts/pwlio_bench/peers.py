@@ -210,8 +210,22 @@ class Dlio(Peer):
                    "dlio/extrinsics/baselink2imu/R": ext["baselink2imu"]["R"],
                    "dlio/extrinsics/baselink2lidar/t": ext["baselink2lidar"]["t"],
                    "dlio/extrinsics/baselink2lidar/R": ext["baselink2lidar"]["R"]}
+        changes.update(self._calibration_time(setup, params))
         changes = {k: v for k, v in changes.items() if _get(params, k, object()) != v}
         return _apply(params, changes), changes
+
+    CALIBRATION_TIME = "dlio/odom/imu/calibration/time"
+
+    def _calibration_time(self, setup, params):
+        """DLIO averages the IMU over its first calibration/time seconds (shipped 3 s) as if the
+        sensor were at rest (gyro bias, accel bias, gravity direction): a recording that starts
+        still for less gets that time, as its README's "initial calibration procedure" asks of
+        a user (a 1 s still start with 3 s averaged: 1302 m ATE on 30 s of OS1-64; 1 s: 0.099 m).
+        A start in motion keeps the shipped value (no still period to give)."""
+        shipped = _get(params, self.CALIBRATION_TIME, 3.0)
+        if 0.0 < setup.static_start_s < shipped:
+            return {self.CALIBRATION_TIME: round(setup.static_start_s, 6)}
+        return {}
 
     def launch_xml(self, params_file, setup):
         remaps = [("~pointcloud", setup.lidar_topic), ("~imu", setup.imu_topic),

@@ -2,7 +2,8 @@
 
 The peers' parameters are generated from this alone: topics, the LiDAR's message layout (the
 driver it imitates), scan lines, the per-point time field and its unit, the IMU's accelerometer
-unit and datasheet ranges, and the NOMINAL extrinsic of the user-facing pointwise_lio.yaml.
+unit and datasheet ranges, the NOMINAL extrinsic of the user-facing pointwise_lio.yaml, and how
+long the recording starts at rest (the user held the sensor still; meta.yaml static_start).
 Noise figures (true or nominal) are never read: a peer gets its own shipped defaults for them.
 """
 import re
@@ -48,6 +49,7 @@ class SensorSetup:
     duration_s: float = 0.0
     start_time_s: float = 0.0           # data time of the recording's first message
     lidar_time_offset_s: float = 0.0    # the nominal one of pointwise_lio.yaml (lidar/time_offset)
+    static_start_s: float = 0.0         # how long the recording starts at rest (0: in motion)
 
     @property
     def accel_in_g(self):
@@ -133,7 +135,8 @@ def from_dicts(meta, odom, where="recording"):
         R_imu_lidar=_rows(_need(lidar, "extrinsic_rotation", o), o),
         duration_s=float(meta.get("duration", 0.0)),
         start_time_s=float(meta.get("start_time", 0.0)),
-        lidar_time_offset_s=float(lidar.get("time_offset", 0.0)))
+        lidar_time_offset_s=float(lidar.get("time_offset", 0.0)),
+        static_start_s=0.0 if meta.get("moving_start") else float(meta.get("static_start", 0.0)))
 
 
 def load(folder):

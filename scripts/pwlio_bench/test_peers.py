@@ -45,7 +45,8 @@ def recording(kind, accel_in_g=False, time_offset=0.0):
             "cloud": {"message_type": msg, "layout": layout, "time_field": field, "rings": rings,
                       "scan_period": 0.1, "min_range": 0.5, "max_range": 100.0},
             "imu": {"rate": 400.0, "gyro_noise": 123.0, "accel_noise": 456.0},
-            "T_imu_lidar": {"translation": [9, 9, 9], "rotation": [1, 0, 0, 0, 1, 0, 0, 0, 1]}}
+            "T_imu_lidar": {"translation": [9, 9, 9], "rotation": [1, 0, 0, 0, 1, 0, 0, 0, 1]},
+            "moving_start": False, "static_start": 1.5}
     odom = {"imu_topic": "/my/imu", "lidar_topic": "/my/points",
             "imu": {"accel_unit": "g" if accel_in_g else "m/s^2", "gyro_range": 34.9,
                     "accel_range": 78.4532, "gyro_noise": 123.0, "accel_noise": 456.0,
@@ -96,6 +97,7 @@ class SensorSetupTest(unittest.TestCase):
         self.assertEqual((s.lidar_topic, s.imu_topic), ("/my/points", "/my/imu"))
         self.assertEqual(s.p_imu_lidar, T_TEST)  # the nominal one, not meta's true [9, 9, 9]
         self.assertEqual(s.imu_rate_hz, 400.0)
+        self.assertEqual(s.static_start_s, 1.5)
 
     def test_no_time_field_keeps_the_family(self):
         model, msg, _, layout, rings = LAYOUTS["velodyne"]
@@ -107,6 +109,18 @@ class SensorSetupTest(unittest.TestCase):
         self.assertEqual(p["preprocess"]["lidar_type"], 2)
         self.assertEqual(p["preprocess"]["timestamp_unit"], 1)  # shipped, as nothing is known
         self.assertNotIn("preprocess/timestamp_unit", changes)
+
+    def test_moving_start_has_no_still_period(self):
+        model, msg, field, layout, rings = LAYOUTS["ouster"]
+        s = recording("ouster")
+        meta = {"lidar": model, "topics": {"lidar": "/l", "imu": "/i"}, "imu": {"rate": 200.0},
+                "cloud": {"message_type": msg, "layout": layout, "time_field": field,
+                          "rings": rings, "scan_period": 0.1},
+                "moving_start": True, "static_start": 1.0}
+        odom = {"imu": {"gyro_range": 35.0, "accel_range": 78.0},
+                "lidar": {"extrinsic_translation": T_TEST, "extrinsic_rotation": R_TEST}}
+        self.assertEqual(sensor.from_dicts(meta, odom).static_start_s, 0.0)
+        self.assertEqual(s.static_start_s, 1.5)
 
     def test_bad_input_names_the_field(self):
         with self.assertRaisesRegex(sensor.SensorError, "time field 'stamp_x'"):
@@ -235,6 +249,16 @@ class DlioParamsTest(unittest.TestCase):
             peers.Dlio().shipped_files(recording("livox_custom"))
         with self.assertRaisesRegex(peers.Unsupported, "m/s\\^2"):
             peers.Dlio().shipped_files(recording("ouster", accel_in_g=True))
+
+    def test_calibration_time_is_the_still_start(self):
+        shipped = copy.deepcopy(SHIPPED_DLIO)
+        shipped["dlio"]["odom"]["imu"] = {"calibration": {"time": 3}}
+        s = recording("ouster")
+        for still, expect in ((1.0, 1.0), (0.0, 3), (5.0, 3)):
+            s.static_start_s = still
+            p, changes = peers.Dlio().params(s, copy.deepcopy(shipped), {})
+            self.assertEqual(p["dlio"]["odom"]["imu"]["calibration"]["time"], expect, still)
+            self.assertEqual(peers.Dlio.CALIBRATION_TIME in changes, expect != 3, still)
 
     def test_launch_remaps_topics(self):
         xml = peers.Dlio().launch_xml("/tmp/p.yaml", recording("ouster"))
