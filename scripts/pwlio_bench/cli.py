@@ -6,6 +6,8 @@ import shlex
 import sys
 import time
 
+import yaml
+
 from . import document, live, loops, plots, report, runner
 from .figures import run_figures
 from .peer_bench import PeerBench
@@ -51,9 +53,27 @@ def parse_args(argv, root):
                    help="the peers to run beside ours")
     p.add_argument("--peer-rate", type=float, default=1.0, metavar="R",
                    help="rosbag play rate of the live runs (documented figures: 1)")
+    p.add_argument("--peer-set", action="append", default=[], metavar="PEER:KEY=VALUE",
+                   help="replace one generated peer parameter (e.g. point_lio:"
+                   "point_filter_num=3; KEY a/b path in its parameters); for experiments: the "
+                   "change is listed with the generated ones and the run's output folder is "
+                   "the same, so do not mix such runs with --reuse-runs of plain ones")
     p.add_argument("--no-peers", action="store_true",
                    help="neither the peers nor our live run: run_bag only")
     return p.parse_args(argv)
+
+
+def parse_overrides(items):
+    """{peer key: {'a/b': value}} from --peer-set PEER:KEY=VALUE items (VALUE read as YAML)."""
+    out = {}
+    for item in items:
+        peer, sep, rest = item.partition(":")
+        key, eq, value = rest.partition("=")
+        if not sep or not eq or not key.strip():
+            raise ValueError("--peer-set '{}': expected PEER:KEY=VALUE".format(item))
+        by_keys([peer])  # names the known peers when it is not one
+        out.setdefault(peer, {})[key.strip()] = yaml.safe_load(value)
+    return out
 
 
 def log(text):
@@ -108,9 +128,9 @@ def main(argv, root):
         try:
             bench = PeerBench(root, os.environ["PWLIO_WS"], args.peers_ws,
                               by_keys(args.peers.split(",")), args.peer_rate, True,
-                              args.reuse_runs, log)
+                              args.reuse_runs, log, parse_overrides(args.peer_set))
         except ValueError as e:
-            print("error: --peers: {}".format(e), file=sys.stderr)
+            print("error: --peers / --peer-set: {}".format(e), file=sys.stderr)
             return 2
         try:
             live.preflight(live.tool_env(os.environ["PWLIO_WS"]))

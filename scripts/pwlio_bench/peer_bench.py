@@ -13,9 +13,10 @@ from .peers import PEERS, Installed
 
 
 class PeerBench:
-    def __init__(self, root, ours_ws, peers_ws, peers, rate, live, reuse, log):
+    def __init__(self, root, ours_ws, peers_ws, peers, rate, live, reuse, log, overrides=None):
         self.root, self.ours_ws, self.peers_ws = root, ours_ws, peers_ws
         self.peers, self.rate, self.live, self.reuse, self.log = peers, rate, live, reuse, log
+        self.overrides = overrides or {}  # peer key -> {'a/b': value} (--peer-set)
         self.by_recording = {}   # recording folder -> {peer key: column}
         self.cases = []          # [(case, [(seed, cols)])] in suite order
         self.configs = {}        # case -> {peer key: (params path, changes, shipped, commit)}
@@ -57,7 +58,8 @@ class PeerBench:
                                                 "(--peers-ws or PWLIO_PEERS_WS)"}
                 else:
                     done[peer.key] = self._column(out, lambda p=peer, o=out: peer_runs.run_peer(
-                        p, self.peers_ws, folder, o, self.rate, self.log), folder, peer.key)
+                        p, self.peers_ws, folder, o, self.rate, self.log,
+                        self.overrides.get(p.key)), folder, peer.key)
                 self._log_col(peer.name, done[peer.key])
             self.by_recording[folder] = done
         cols.update(self.by_recording[folder])

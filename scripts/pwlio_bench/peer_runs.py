@@ -5,7 +5,7 @@ import os
 
 import yaml
 
-from . import live, sensor, tracking
+from . import live, peers, sensor, tracking
 from .peers import PEERS, Installed, Unsupported
 
 
@@ -40,12 +40,16 @@ def reevaluate(col, recording, output, key):
                    peer.T_imu_body if peer else None, output)
 
 
-def generate(installed, setup, output):
+def generate(installed, setup, output, overrides=None):
     """Writes <output>/params.yaml, changes.yaml and peer.launch; returns (launch path, changes,
-    shipped file names). Raises Unsupported."""
+    shipped file names). overrides: {'a/b': value} replacing generated parameters (--peer-set),
+    listed with the changes. Raises Unsupported."""
     peer = installed.peer
     shipped, lparams, files = installed.shipped(setup)
     params, changes = peer.params(setup, shipped, lparams)
+    for key, value in (overrides or {}).items():
+        peers.set_param(params, key, value)
+        changes[key + " (--peer-set)"] = value
     os.makedirs(output, exist_ok=True)
     params_path = os.path.join(output, "params.yaml")
     with open(params_path, "w", encoding="utf-8") as f:
@@ -61,7 +65,7 @@ def generate(installed, setup, output):
     return launch_path, changes, files
 
 
-def run_peer(peer, ws, recording, output, rate, log):
+def run_peer(peer, ws, recording, output, rate, log, overrides=None):
     """The column of one peer on one recording (compare.py's format)."""
     col = {"peer": peer.name, "status": "ok"}
     installed = Installed(peer, ws)
@@ -71,7 +75,7 @@ def run_peer(peer, ws, recording, output, rate, log):
     col["commit"] = installed.commit
     setup = sensor.load(recording)
     try:
-        launch_path, changes, files = generate(installed, setup, output)
+        launch_path, changes, files = generate(installed, setup, output, overrides)
     except Unsupported as e:
         col["status"] = "unsupported: {}".format(e)
         return col

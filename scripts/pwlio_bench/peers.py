@@ -41,6 +41,11 @@ def dlio_extrinsic(setup):
             "baselink2lidar": {"t": t, "R": r}}
 
 
+def set_param(d, path, value):
+    """Sets d['a']['b'] for path 'a/b' (dicts created on the way)."""
+    _set(d, path, value)
+
+
 def _set(d, path, value):
     keys = path.split("/")
     for k in keys[:-1]:

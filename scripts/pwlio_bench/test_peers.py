@@ -307,5 +307,36 @@ class OursLiveParamsTest(unittest.TestCase):
                                  "backend": {"enable": True}})
 
 
+class _FakeInstalled:
+    """peers.Installed without a workspace: FAST-LIO2 with SHIPPED_HKU."""
+    peer, commit = peers.FastLio(), "0" * 40
+
+    def shipped(self, setup):
+        return copy.deepcopy(SHIPPED_HKU), {"point_filter_num": 4}, ["config/velodyne.yaml"]
+
+
+class PeerSetTest(unittest.TestCase):
+    def test_override_replaces_the_generated_value_and_is_listed(self):
+        import yaml
+        with tempfile.TemporaryDirectory() as out:
+            _, changes, _ = peer_runs.generate(_FakeInstalled(), recording("velodyne"), out,
+                                               {"point_filter_num": 3, "preprocess/blind": 1.0})
+            with open(os.path.join(out, "params.yaml")) as f:
+                p = yaml.safe_load(f)
+        self.assertEqual((p["point_filter_num"], p["preprocess"]["blind"]), (3, 1.0))
+        self.assertEqual(changes["point_filter_num (--peer-set)"], 3)
+
+    def test_cli_parses_peer_key_value(self):
+        from pwlio_bench import cli
+        self.assertEqual(cli.parse_overrides(["point_lio:point_filter_num=3",
+                                              "point_lio:preprocess/blind=1.0",
+                                              "dlio:dlio/odom/imu/calibration/time=1"]),
+                         {"point_lio": {"point_filter_num": 3, "preprocess/blind": 1.0},
+                          "dlio": {"dlio/odom/imu/calibration/time": 1}})
+        for bad in ("point_filter_num=3", "point_lio:=3", "loam:a=1"):
+            with self.assertRaises(ValueError, msg=bad):
+                cli.parse_overrides([bad])
+
+
 if __name__ == "__main__":
     unittest.main()
