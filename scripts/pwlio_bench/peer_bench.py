@@ -8,7 +8,7 @@ import json
 import os
 import shutil
 
-from . import compare, peer_runs, tracking
+from . import compare, peer_notes, peer_runs, tracking
 from .peers import PEERS, Installed
 
 
@@ -157,6 +157,7 @@ class PeerBench:
                   "baselink2lidar = T_imu_lidar), so its odometry is the IMU's pose too. No "
                   "conversion is applied (`tracking.to_imu_frame` would). DLIO runs its odometry "
                   "node only (its map node only accumulates keyframes for display).", ""]
+        lines += peer_notes.notes()
         built = {}
         for key, cases in self.configs.items():
             for col in cases.values():
