@@ -5,7 +5,7 @@ import os
 
 import yaml
 
-from . import live, sensor, tracking
+from . import live, peers, sensor, tracking
 from .peers import PEERS, Installed, Unsupported
 
 
@@ -22,6 +22,12 @@ def _finish(col, recording, traj_path, setup, T_imu_body, output):
     return col
 
 
+def replayed(res):
+    """True when run_live got as far as replaying the bag (a run that could not start did not:
+    its error is the figure, not whatever the node wrote on shutdown)."""
+    return "bag_wall_s" in res
+
+
 def reevaluate(col, recording, output, key):
     """The figures of a saved live run recomputed from its trajectory file (--reuse-runs)."""
     if col.get("status") != "ok":
@@ -34,12 +40,16 @@ def reevaluate(col, recording, output, key):
                    peer.T_imu_body if peer else None, output)
 
 
-def generate(installed, setup, output):
+def generate(installed, setup, output, overrides=None):
     """Writes <output>/params.yaml, changes.yaml and peer.launch; returns (launch path, changes,
-    shipped file names). Raises Unsupported."""
+    shipped file names). overrides: {'a/b': value} replacing generated parameters (--peer-set),
+    listed with the changes. Raises Unsupported."""
     peer = installed.peer
     shipped, lparams, files = installed.shipped(setup)
     params, changes = peer.params(setup, shipped, lparams)
+    for key, value in (overrides or {}).items():
+        peers.set_param(params, key, value)
+        changes[key + " (--peer-set)"] = value
     os.makedirs(output, exist_ok=True)
     params_path = os.path.join(output, "params.yaml")
     with open(params_path, "w", encoding="utf-8") as f:
@@ -55,7 +65,7 @@ def generate(installed, setup, output):
     return launch_path, changes, files
 
 
-def run_peer(peer, ws, recording, output, rate, log):
+def run_peer(peer, ws, recording, output, rate, log, overrides=None):
     """The column of one peer on one recording (compare.py's format)."""
     col = {"peer": peer.name, "status": "ok"}
     installed = Installed(peer, ws)
@@ -65,7 +75,7 @@ def run_peer(peer, ws, recording, output, rate, log):
     col["commit"] = installed.commit
     setup = sensor.load(recording)
     try:
-        launch_path, changes, files = generate(installed, setup, output)
+        launch_path, changes, files = generate(installed, setup, output, overrides)
     except Unsupported as e:
         col["status"] = "unsupported: {}".format(e)
         return col
@@ -77,7 +87,8 @@ def run_peer(peer, ws, recording, output, rate, log):
                         [setup.lidar_topic, setup.imu_topic], peer.odom_topic, output, rate, log,
                         setup.start_time_s + setup.duration_s)
     col.update({k: v for k, v in res.items() if k != "error"})
-    if res["error"] and not os.path.exists(os.path.join(output, "odometry_raw.tum")):
+    if res["error"] and (not replayed(res) or
+                         not os.path.exists(os.path.join(output, "odometry_raw.tum"))):
         col["status"] = "failed: " + res["error"]
         return col
     if res["error"]:
@@ -125,7 +136,7 @@ def run_ours_live(root, ws, recording, config, output, rate, log, overrides=()):
                         [setup.lidar_topic, setup.imu_topic], "/pointwise_lio/odometry", output,
                         rate, log, setup.start_time_s + setup.duration_s)
     col.update({k: v for k, v in res.items() if k != "error"})
-    if not os.path.exists(traj):
+    if (res["error"] and not replayed(res)) or not os.path.exists(traj):
         col["status"] = "failed: " + (res["error"] or "no trajectory.tum written on shutdown")
         return col
     if res["error"]:
