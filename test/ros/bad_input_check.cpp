@@ -309,9 +309,13 @@ TEST_F(BadInput, ClockJumpBackResetsAndCarriesOn) {
   EXPECT_GE(value("resets", node), 1);
   EXPECT_NE(text("last reset reason", node).find("clock jumped back by"), std::string::npos)
       << text("last reset reason", node);
+  // The 1.5 s pause above is an IMU gap beyond health/max_imu_gap: one more reset, a static start
+  // 0.5 s into this stream, its odometry withheld until the start stands (init/static_check_span,
+  // 1 s without a LiDAR), then released at once; wait for it to arrive.
   const std::size_t before = odometry;
-  publishFor(2.0, 10.0);
-  EXPECT_GT(odometry, before + 100) << "no odometry after the reset";
+  publishFor(3.0, 10.0);
+  EXPECT_TRUE(waitFor([&] { return odometry > before + 100; }, 3.0))
+      << "no odometry after the reset: " << odometry - before << " poses";
   EXPECT_EQ(non_finite, 0u);
 }
 

@@ -122,6 +122,76 @@ TEST(PipelineTimeFaults, ClockJumpBackResetsCleanly) {
   EXPECT_EQ(pipeline.health().clock_jumps, 1u);
 }
 
+// IMU only, at rest (no LiDAR yet), the stamps jumping back 10 s: a reset with the reason, and
+// the odometry resumes from the re-initialised static start, as before the jump.
+TEST(PipelineTimeFaults, ClockJumpBackWithoutLidarResumesOdometry) {
+  test::SyntheticConfig sc = test::noisyWorld(4.0);
+  sc.static_s = 4.0;
+  const std::vector<ImuSample> imu = test::makeImu(sc);
+  Pipeline pipeline(test::faultTestConfig());
+  auto feedImu = [&](double shift_s) {
+    FaultRun run;
+    for (ImuSample s : imu) {
+      s.t -= shift_s;
+      pipeline.addImu(s);
+      run.append(pipeline.process());
+    }
+    return run;
+  };
+  const FaultRun first = feedImu(0.0);
+  const FaultRun second = feedImu(10.0);
+  test::printEvents(second, sc.t0);
+  EXPECT_GT(first.odometry.size(), 100u);
+  EXPECT_EQ(second.count(HealthFault::kClockJumpBack, HealthAction::kReset), 1u);
+  EXPECT_GT(second.odometry.size(), 100u) << "no odometry after the reset";
+  EXPECT_TRUE(second.all_finite);
+}
+
+// The same jump as the node's input monitor sees it: it resets the pipeline itself (Pipeline::
+// reset) before handing over the first sample 10 s back; the odometry resumes.
+TEST(PipelineTimeFaults, ResetBeforeAnOlderImuStreamResumesOdometry) {
+  test::SyntheticConfig sc = test::noisyWorld(4.0);
+  sc.static_s = 4.0;
+  const std::vector<ImuSample> imu = test::makeImu(sc);
+  Pipeline pipeline(test::faultTestConfig());
+  std::size_t before = 0, after = 0;
+  for (const ImuSample& s : imu) {
+    pipeline.addImu(s);
+    before += pipeline.process().odometry.size();
+  }
+  pipeline.reset();
+  for (ImuSample s : imu) {
+    s.t -= 10.0;
+    pipeline.addImu(s);
+    after += pipeline.process().odometry.size();
+  }
+  EXPECT_GT(before, 100u);
+  EXPECT_GT(after, 100u) << "no odometry after the reset";
+}
+
+// As test/ros/bad_input_check.cpp feeds the node: noise on the x gyro and the z accelerometer
+// only (the other channels exactly zero), 4 s, a reset, then 5 s stamped 10 s earlier.
+TEST(PipelineTimeFaults, ResetBeforeAnOlderImuStreamWithSilentAxesResumesOdometry) {
+  Pipeline pipeline(test::faultTestConfig());
+  auto stream = [&](double t0, double seconds) {
+    std::mt19937 rng(5);
+    std::normal_distribution<double> noise(0.0, 0.005);
+    std::size_t odometry = 0;
+    for (int i = 0; i < static_cast<int>(seconds * 200); ++i) {
+      ImuSample s;
+      s.t = t0 + i / 200.0;
+      s.gyro_imu = Eigen::Vector3d(noise(rng), 0.0, 0.0);
+      s.accel_imu = Eigen::Vector3d(0.0, 0.0, 9.81 + noise(rng));
+      pipeline.addImu(s);
+      odometry += pipeline.process().odometry.size();
+    }
+    return odometry;
+  };
+  EXPECT_GT(stream(1000.0, 4.0), 100u);
+  pipeline.reset();
+  EXPECT_GT(stream(994.0, 5.0), 100u) << "no odometry after the reset";
+}
+
 // A scan stamped 10 s ahead of the IMU stream: rejected with a reason, never buffered. A scan
 // with relative point times (0..0.1 s, i.e. ~100 s in the past) is dropped as late points.
 // The rest of the run is unaffected.
