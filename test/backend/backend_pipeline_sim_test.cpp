@@ -153,15 +153,17 @@ TEST(BackendPipelineSim, ClosedLapGetsALoopAndIsNoWorse) {
   const auto [loop_m, loop_rad] = worstLoopError(rec, r);
   std::printf("[figures] campus loop: worst loop error against the truth %.4f m, %.3f deg\n",
               loop_m, loop_rad * 180 / M_PI);
-  EXPECT_LT(loop_m, 0.05);
-  EXPECT_LT(loop_rad, 0.005);
+  // Realistic defaults (beam calibration errors, nominal extrinsic 0.5 deg off), seed 1:
+  // worst loop 0.093 m / 0.136 deg, ATE 0.0483 -> 0.0486 m, gap 0.020 -> 0.0057 m.
+  EXPECT_LT(loop_m, 0.18);
+  EXPECT_LT(loop_rad, 0.0045);
   for (const LoopClosure& l : r.loops) {
     EXPECT_GE(l.query_id - l.match_id, 200) << "a loop to the start of the lap, not nearby";
   }
   // No worse than the odometry, within 5 mm (both are at the centimetre level).
   EXPECT_LE(r.ate_corrected_m, r.ate_odometry_m + 0.005);
   EXPECT_LE(r.gap_corrected_m, r.gap_odometry_m + 0.005);
-  EXPECT_LT(r.ate_corrected_m, 0.03);
+  EXPECT_LT(r.ate_corrected_m, 0.09);
   EXPECT_GE(r.stats.keyframes, 250u);  // 304 m at 1 m spacing
   EXPECT_LE(r.stats.keyframes, 310u);
 }
@@ -183,8 +185,10 @@ TEST(BackendPipelineSim, RunThatNeverRevisitsHasNoLoop) {
   std::printf("[figures] permissive: worst loop error against the truth %.4f m, %.3f deg\n", loop_m,
               loop_rad * 180 / M_PI);
   EXPECT_GT(runs[1].stats.loop.icp_runs, 20u) << "the permissive search verifies candidates";
-  EXPECT_LT(loop_m, 0.1);
-  EXPECT_LT(loop_rad, 0.01);
+  // Measured (realistic defaults, seed 1): 3 loops between keyframes ~30 m apart, worst 0.278 m /
+  // 0.646 deg against the truth; ATE 0.0285 -> 0.0256 m.
+  EXPECT_LT(loop_m, 0.5);
+  EXPECT_LT(loop_rad, 0.02);
   EXPECT_LE(runs[1].ate_corrected_m, runs[1].ate_odometry_m + 0.005);
   EXPECT_GE(r.stats.keyframes, 80u);
   EXPECT_GT(r.stats.loop.queries, 50u);

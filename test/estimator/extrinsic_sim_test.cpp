@@ -94,11 +94,15 @@ void checkConvergence(const sim::Recording& rec, double max_rot_deg, double max_
 }
 
 TEST(ExtrinsicSim, HandheldOusterConverges) {
-  checkConvergence(recording("handheld", 30.0), 0.5, 0.02, 0.01);
+  // Realistic defaults, measured: 0.111 deg, 1.76 cm; ATE 0.0168 m (true extrinsic 0.0102 m,
+  // the 3 deg / 5.2 cm error fixed 0.0194 m).
+  checkConvergence(recording("handheld", 30.0), 0.22, 0.035, 0.01);
 }
 
 TEST(ExtrinsicSim, AggressiveRotationOusterConverges) {
-  checkConvergence(recording("aggressive", 30.0), 0.3, 0.01, 0.01);
+  // Realistic defaults, measured: 0.076 deg, 1.10 cm (the Ouster's beam calibration errors
+  // bias the translation); the 3 deg / 5.2 cm start error fixed: ATE 3.7 m, estimated: 0.030 m.
+  checkConvergence(recording("aggressive", 30.0), 0.15, 0.02, 0.01);
 }
 
 }  // namespace

@@ -8,7 +8,8 @@
 namespace pointwise_lio::regression {
 namespace {
 
-// Measured: 2.8 cm ATE with the check, hundreds of metres without it (30 s).
+// Measured on the simulator's realistic defaults, seed 1: ATE 7.8 cm (max 17 cm) with the check,
+// 21 m (max 102 m) without it (30 s). Thresholds within 2x.
 TEST(RegressionAggressive, SaturationCheckKeepsTrackWhereTheUncheckedFilterFails) {
   sim::SimConfig sc;
   sc.scene = "campus";
@@ -19,12 +20,14 @@ TEST(RegressionAggressive, SaturationCheckKeepsTrackWhereTheUncheckedFilterFails
   const sim::Recording rec = sim::simulate(sc);
   core::PipelineConfig config = configFor(rec);
   const RunScore checked = runPipeline(rec, config);
+  printScore("aggressive 30 s, saturation check", checked);
   config.imu.saturation_check = false;
   const RunScore unchecked = runPipeline(rec, config);
+  printScore("aggressive 30 s, no saturation check", unchecked);
 
   EXPECT_GT(checked.saturated_gyro, 100u) << "the run must actually clip the gyro";
-  EXPECT_LT(checked.ate_m, 0.25) << "tracked through the spins";
-  EXPECT_LT(checked.max_error_m, 0.8);
+  EXPECT_LT(checked.ate_m, 0.15) << "tracked through the spins";
+  EXPECT_LT(checked.max_error_m, 0.34);
   EXPECT_EQ(unchecked.saturated_gyro, 0u);
   EXPECT_GT(unchecked.ate_m, 1.0);
   EXPECT_GT(unchecked.ate_m, 5.0 * checked.ate_m);

@@ -77,7 +77,10 @@ void printRun(const char* name, const BackendRun& r) {
 TEST(RegressionBackendLoop, LoopClosureCutsTheDriftBetweenVisits) {
   const BackendRun r = runWithBackend(parkConfig("long_loop", 180.0));
   printRun("park long_loop 180 s", r);
-  // Measured (PWLIO_REGRESSION_SEED 1 / 2 / 3): odometry revisit 0.166 / 0.266 / 0.169 m,
+  // Measured on the simulator's realistic defaults, the estimator given the shipped config and what a user
+  // knows, seed 1: odometry revisit 0.216 m, ATE 0.137 m, end 0.84 m; corrected
+  // revisit 0.027 m, ATE 0.095 m, end 0.74 m; 16 loops. On the old quiet simulator
+  // (PWLIO_REGRESSION_SEED 1 / 2 / 3): odometry revisit 0.166 / 0.266 / 0.169 m,
   // ATE 0.077 / 0.139 / 0.078 m, end 0.22 / 0.70 / 0.29 m; corrected revisit 0.004 /
   // 0.018 / 0.006 m, ATE 0.014 / 0.053 / 0.014 m, end 0.15 / 0.66 / 0.24 m; 16 / 16 / 16 loops
   // (before the static start estimated the accel bias along gravity, docs/ESTIMATOR.md: odometry
@@ -93,7 +96,7 @@ TEST(RegressionBackendLoop, LoopClosureCutsTheDriftBetweenVisits) {
   EXPECT_GE(r.corrected_loop.revisit_error_m, 0.0);
   EXPECT_LT(r.corrected_loop.revisit_error_m, 0.4 * r.odometry_loop.revisit_error_m)
       << "loop closure must cut the drift between the visits by a clear factor";
-  EXPECT_LT(r.corrected_loop.revisit_error_m, 0.08);
+  EXPECT_LT(r.corrected_loop.revisit_error_m, 0.054);
   EXPECT_LT(r.corrected.ate_m, 0.8 * r.odometry.ate_m);
   EXPECT_LT(r.corrected.final_error_m, r.odometry.final_error_m + 0.05);
 }

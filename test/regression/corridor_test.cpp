@@ -20,14 +20,13 @@ TEST(RegressionCorridor, Vlp16FortySecondsAlongTheDegenerateAxis) {
   const sim::Recording rec = sim::simulate(sc);
   const RunScore s = runPipeline(rec, setupConfig("velodyne_vlp16", rec));
   printScore("corridor 40 s", s);
-  // Measured with the VLP-16 tuning of d058d83 (knn 12, map voxel 0.25 m, 2800 points per scan),
-  // seeds 1 / 2 / 3 (PWLIO_REGRESSION_SEED): ATE 10.1 / 15.8 / 12.2 mm, max 50 / 85 / 54 mm, final
-  // (unaligned) 236 / 249 / 77 mm over ~47 m; 765 fused points per scan. (Before it: ATE
-  // 29.5-36.7 mm, max 129-152 mm.)
+  // Measured on the simulator's realistic defaults, the estimator given the shipped config and what a user
+  // knows, seed 1: ATE 16.9 mm, max 33.5 mm, final (unaligned) 358 mm over ~47 m;
+  // 526 fused points per scan. Thresholds within 2x.
   EXPECT_GE(s.scans, 398u);
   EXPECT_GT(s.points_fused, 500u * s.scans);
-  EXPECT_LT(s.ate_m, 0.035) << "ATE RMSE after SE(3) alignment";
-  EXPECT_LT(s.max_error_m, 0.2);
+  EXPECT_LT(s.ate_m, 0.033) << "ATE RMSE after SE(3) alignment";
+  EXPECT_LT(s.max_error_m, 0.065);
   EXPECT_LT(s.final_error_m, 0.45) << "unaligned end-point error";
 }
 

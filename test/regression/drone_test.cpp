@@ -20,14 +20,16 @@ TEST(RegressionDrone, AviaCampusThirtySecondsAccelInG) {
   const sim::Recording rec = sim::simulate(sc);
   const RunScore s = runPipeline(rec, setupConfig("livox_avia", rec));
   printScore("drone 30 s", s);
-  // Measured (seeds 1 / 2 / 3, PWLIO_REGRESSION_SEED): ATE 21.4 / 39.9 / 21.4 mm, max 36.5 / 59.9
-  // / 39.8 mm, final (unaligned) 41 / 97 / 81 mm over ~130 m; 4730 fused points per scan (before
-  // the speed defaults of docs/SPEED.md; with them, seed 1: ATE 15.5 mm, 3564 fused per scan).
+  // Measured on the simulator's realistic defaults (drone IMU with rotor vibration, beam and
+  // range calibration errors, nominal extrinsic 0.5 deg / 1 cm off, LiDAR 3 ms late; the
+  // estimator gets the shipped config and what a user knows), seed 1: ATE 61.3 mm, max 143 mm,
+  // final (unaligned) 0.80 m over ~130 m; 3364 fused points per scan. Thresholds within 2x.
+  // Most of the error is the Avia's beam calibration (docs/ESTIMATOR.md, ablations).
   EXPECT_GE(s.scans, 298u);
   EXPECT_GT(s.points_fused, 2000u * s.scans);  // a collapse, not tuning
-  EXPECT_LT(s.ate_m, 0.08) << "ATE RMSE after SE(3) alignment";
-  EXPECT_LT(s.max_error_m, 0.12);
-  EXPECT_LT(s.final_error_m, 0.2) << "unaligned end-point error";
+  EXPECT_LT(s.ate_m, 0.12) << "ATE RMSE after SE(3) alignment";
+  EXPECT_LT(s.max_error_m, 0.28);
+  EXPECT_LT(s.final_error_m, 1.6) << "unaligned end-point error";
 }
 
 }  // namespace

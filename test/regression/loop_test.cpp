@@ -23,13 +23,15 @@ TEST(RegressionLoop, Os1_64CampusLapEndsWhereItStarted) {
   ASSERT_LT((gt.back().p_world_imu - gt.front().p_world_imu).norm(), 1e-6) << "a closed lap";
   const RunScore s = runPipeline(rec, setupConfig("ouster_os1", rec));
   printScore("loop 120 s", s);
-  // Measured (seeds 1 / 2 / 3, PWLIO_REGRESSION_SEED): ATE 7.1 / 14.5 / 7.4 mm, max 16.4 / 23.9 /
-  // 15.1 mm, end-to-start gap 11.7 / 22.0 / 10.6 mm over 304 m; 4725 fused points per scan.
+  // Measured on the simulator's realistic defaults (beam and range calibration errors, nominal
+  // extrinsic 0.5 deg / 1 cm off, LiDAR 3 ms late, handheld IMU, clutter, movers; the estimator
+  // gets the shipped config and what a user knows), seed 1: ATE 44.2 mm, max 65.4 mm,
+  // end-to-start gap 16.8 mm over 304 m; 2825 fused points per scan. Thresholds within 2x.
   EXPECT_GE(s.scans, 1198u);
   EXPECT_GT(s.points_fused, 2000u * s.scans);  // a collapse, not tuning
-  EXPECT_LT(s.ate_m, 0.03) << "ATE RMSE after SE(3) alignment";
-  EXPECT_LT(s.max_error_m, 0.05);
-  EXPECT_LT(s.final_error_m, 0.05) << "unaligned end-point error";
+  EXPECT_LT(s.ate_m, 0.08) << "ATE RMSE after SE(3) alignment";
+  EXPECT_LT(s.max_error_m, 0.12);
+  EXPECT_LT(s.final_error_m, 0.033) << "unaligned end-point error";
 }
 
 }  // namespace

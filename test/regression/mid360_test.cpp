@@ -20,14 +20,14 @@ TEST(RegressionMid360, HandheldWarehouseThirtySecondsAccelInG) {
   const sim::Recording rec = sim::simulate(sc);
   const RunScore s = runPipeline(rec, setupConfig("livox_mid360", rec));
   printScore("mid360 30 s", s);
-  // Measured (seeds 1 / 2 / 3, PWLIO_REGRESSION_SEED): ATE 2.6 / 8.0 / 2.2 mm, max 6.2 / 15.4 /
-  // 4.6 mm, final (unaligned) 12 / 88 / 19 mm over ~35 m; 4130 fused points per scan (before
-  // the speed defaults of docs/SPEED.md; with them, seed 1: ATE 3.1 mm, 3116 fused per scan).
+  // Measured on the simulator's realistic defaults, the estimator given the shipped config and what a user
+  // knows, seed 1: ATE 6.9 mm, max 20.3 mm, final (unaligned) 208 mm over ~35 m;
+  // 3074 fused points per scan. Thresholds within 2x.
   EXPECT_GE(s.scans, 298u);
   EXPECT_GT(s.points_fused, 2000u * s.scans);  // a collapse, not tuning
-  EXPECT_LT(s.ate_m, 0.02) << "ATE RMSE after SE(3) alignment";
+  EXPECT_LT(s.ate_m, 0.0135) << "ATE RMSE after SE(3) alignment";
   EXPECT_LT(s.max_error_m, 0.04);
-  EXPECT_LT(s.final_error_m, 0.2) << "unaligned end-point error";
+  EXPECT_LT(s.final_error_m, 0.4) << "unaligned end-point error";
 }
 
 }  // namespace

@@ -44,12 +44,12 @@ TEST(RegressionVehicle, Vlp16ParkLongLoopStaysLevelWithAccelBias) {
   std::printf("[figures] vehicle tilt at the end %.3f deg, accel bias %+.4f %+.4f %+.4f m/s^2\n",
               tilt_deg, run.recording.accel_bias_initial.x(), run.recording.accel_bias_initial.y(),
               run.recording.accel_bias_initial.z());
-  // Measured (seeds 1 / 2 / 3, PWLIO_REGRESSION_SEED): end-point 0.22 / 0.70 / 0.29 m (before
-  // the fix 1.64 / 3.18 / 0.30), tilt at the end 0.10 / 0.51 / 0.15 deg (before, at 165 s: 0.86 /
-  // 0.64 / 0.15), ATE 0.077 / 0.139 / 0.078 m. Seed 2's remaining tilt is the horizontal bias at
-  // the start (0.065 m/s^2: 0.38 deg), which is not observable at rest.
-  EXPECT_LT(run.score.final_error_m, 1.0) << "unaligned end-point error after 759 m";
-  EXPECT_LT(tilt_deg, 0.7) << "roll/pitch of the odometry frame";
+  // Measured on the simulator's realistic defaults, the estimator given the shipped config and what a user
+  // knows, seed 1: end-point 0.84 m, tilt at the end 0.30 deg, ATE 0.137 m. (On the
+  // old quiet simulator, seeds 1 / 2 / 3: end-point 0.22 / 0.70 / 0.29 m, tilt 0.10 / 0.51 /
+  // 0.15 deg; seed 2's tilt is the horizontal accel bias at the start, not observable at rest.)
+  EXPECT_LT(run.score.final_error_m, 1.6) << "unaligned end-point error after 759 m";
+  EXPECT_LT(tilt_deg, 0.55) << "roll/pitch of the odometry frame";
   EXPECT_GT(run.score.points_fused, 2000u * run.score.scans);  // a collapse, not tuning
 }
 
