@@ -19,7 +19,7 @@ simulated:
     seeds: [1, 2, 3, 4, 5]
 
   - name: legged_vlp16_xyzir
-    about: Spot + VLP-16 (velodyne XYZIR, no time field) + VectorNav trotting in the warehouse (simulator default: legged_vibrating IMU, calibration errors, clutter, movers)
+    about: Spot + VLP-16 (velodyne XYZIR, no time field) + VectorNav trotting in the warehouse (simulator defaults, legged_vibrating IMU, calibration errors, clutter, movers)
     setup: spot_vlp16_vectornav
     simulate: --scene warehouse --trajectory legged --lidar velodyne_vlp16 --duration 30 --no-time-field --compression lz4
     seeds: [1, 2, 3, 4, 5]

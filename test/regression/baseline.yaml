@@ -9,96 +9,128 @@ simulated:
   aggressive_avia_custom_msg:
     seeds: [1, 2, 3, 4, 5]
     upper:
-      ate_m: {measured: 0.0292762, margin: 0.00292762, sigma: 0.000644288, per_seed: [0.0286098, 0.0293284, 0.0289621, 0.0291556, 0.0303252]}
-      end_drift_m: {measured: 0.0939961, margin: 0.0939961, sigma: 0.0759792, per_seed: [0.0392923, 0.211799, 0.0441739, 0.130083, 0.0446323]}
-      rotation_deg: {measured: 0.493025, margin: 0.0493025, sigma: 0.0338912, per_seed: [0.499338, 0.471941, 0.509343, 0.44842, 0.536085]}
+      ate_m: {measured: 0.0624654, margin: 0.00899061, sigma: 0.0067012, per_seed: [0.0643154, 0.0575943, 0.0732477, 0.0603309, 0.0568385]}
+      end_drift_m: {measured: 0.423832, margin: 0.167591, sigma: 0.124915, per_seed: [0.402929, 0.557299, 0.393291, 0.524009, 0.241633]}
+      rotation_deg: {measured: 3.00124, margin: 0.300124, sigma: 0.104684, per_seed: [2.9874, 2.83637, 2.9993, 3.08322, 3.09991]}
     lower:
-      points_fused: {measured: 829073, margin: 16581.5, sigma: 1694.9, per_seed: [828561, 831099, 828635, 830316, 826752]}
+      points_fused: {measured: 781227, margin: 35480.2, sigma: 26445.4, per_seed: [823860, 781221, 782764, 758059, 760233]}
       poses: {measured: 5901, margin: 118.02, sigma: 0, per_seed: [5901, 5901, 5901, 5901, 5901]}
     exact:
       scans: [300, 300, 300, 300, 300]
       scans_refused: [0, 0, 0, 0, 0]
-      points: [5981092, 5980560, 5980775, 5980489, 5980379]
+      points: [5981246, 5981169, 5980168, 5980104, 5977670]
       imu_refused: [0, 0, 0, 0, 0]
-      saturated_gyro: [549, 549, 549, 549, 549]
-      saturated_accel: [102, 103, 103, 103, 102]
+      saturated_gyro: [573, 573, 573, 573, 574]
+      saturated_accel: [114, 116, 110, 115, 114]
   corridor_vlp16_xyzirt:
     seeds: [1, 2, 3, 4, 5]
     upper:
-      ate_m: {measured: 0.0121503, margin: 0.00303756, sigma: 0.00500202, per_seed: [0.00953625, 0.0155874, 0.0119469, 0.0182122, 0.00546853]}
-      end_drift_m: {measured: 0.162163, margin: 0.0927085, sigma: 0.0691008, per_seed: [0.234415, 0.196795, 0.0803858, 0.202888, 0.0963308]}
-      rotation_deg: {measured: 0.417854, margin: 0.417854, sigma: 0.329776, per_seed: [0.721154, 0.0820374, 0.781895, 0.398317, 0.105867]}
+      ate_m: {measured: 0.0240018, margin: 0.00600045, sigma: 0.0141788, per_seed: [0.0169198, 0.0462276, 0.0142865, 0.0299734, 0.0126016]}
+      end_drift_m: {measured: 0.330697, margin: 0.142562, sigma: 0.106259, per_seed: [0.357939, 0.493597, 0.235058, 0.237221, 0.329669]}
+      rotation_deg: {measured: 1.34096, margin: 1.19983, sigma: 0.894301, per_seed: [1.31574, 1.1839, 0.388184, 1.00799, 2.809]}
     lower:
-      points_fused: {measured: 306444, margin: 6128.88, sigma: 658.579, per_seed: [307267, 305550, 306655, 306694, 306055]}
+      points_fused: {measured: 194497, margin: 19449.7, sigma: 16782.5, per_seed: [210359, 210303, 182301, 172785, 196737]}
       poses: {measured: 7901, margin: 158.02, sigma: 0, per_seed: [7901, 7901, 7901, 7901, 7901]}
     exact:
       scans: [400, 400, 400, 400, 400]
       scans_refused: [0, 0, 0, 0, 0]
-      points: [11454332, 11453613, 11453947, 11453631, 11453068]
+      points: [11454299, 11453789, 11453888, 11453587, 11453036]
       imu_refused: [0, 0, 0, 0, 0]
       saturated_gyro: [0, 0, 0, 0, 0]
       saturated_accel: [0, 0, 0, 0, 0]
   drone_avia_pointcloud2:
     seeds: [1, 2, 3, 4, 5]
     upper:
-      ate_m: {measured: 0.0199721, margin: 0.00499302, sigma: 0.00628007, per_seed: [0.0157662, 0.0304234, 0.0159485, 0.0213289, 0.0163933]}
-      end_drift_m: {measured: 0.229055, margin: 0.229055, sigma: 0.235352, per_seed: [0.0176913, 0.0731601, 0.0884494, 0.526861, 0.439115]}
-      rotation_deg: {measured: 0.0435131, margin: 0.0161676, sigma: 0.0120506, per_seed: [0.0315677, 0.0572587, 0.0316773, 0.0539526, 0.0431093]}
+      ate_m: {measured: 0.0768985, margin: 0.0192246, sigma: 0.0164868, per_seed: [0.0617826, 0.0890795, 0.0563418, 0.0862066, 0.091082]}
+      end_drift_m: {measured: 0.985513, margin: 0.313116, sigma: 0.233383, per_seed: [0.80833, 0.816594, 1.03988, 1.36848, 0.89428]}
+      rotation_deg: {measured: 0.493049, margin: 0.0493049, sigma: 0.0280197, per_seed: [0.507074, 0.459921, 0.469304, 0.527972, 0.500973]}
     lower:
-      points_fused: {measured: 1.06486e+06, margin: 21297.2, sigma: 6768.8, per_seed: [1069074, 1069321, 1053309, 1068304, 1064293]}
+      points_fused: {measured: 971421, margin: 32767.4, sigma: 24423.4, per_seed: [1008821, 947516, 954077, 980679, 966011]}
       poses: {measured: 5901, margin: 118.02, sigma: 0, per_seed: [5901, 5901, 5901, 5901, 5901]}
     exact:
       scans: [300, 300, 300, 300, 300]
       scans_refused: [0, 0, 0, 0, 0]
-      points: [5397304, 5396697, 5396878, 5396692, 5396664]
+      points: [5399041, 5399264, 5396476, 5397505, 5394085]
       imu_refused: [0, 0, 0, 0, 0]
       saturated_gyro: [0, 0, 0, 0, 0]
       saturated_accel: [0, 0, 0, 0, 0]
   handheld_mid360_custom_msg:
     seeds: [1, 2, 3, 4, 5]
     upper:
-      ate_m: {measured: 0.00381651, margin: 0.000954126, sigma: 0.000981418, per_seed: [0.00307825, 0.00553284, 0.00334913, 0.00348037, 0.00364194]}
-      end_drift_m: {measured: 0.0677991, margin: 0.0677991, sigma: 0.0552827, per_seed: [0.00961231, 0.0660019, 0.0226393, 0.145558, 0.0951835]}
-      rotation_deg: {measured: 0.074291, margin: 0.0125474, sigma: 0.00935228, per_seed: [0.0704005, 0.0630292, 0.0740459, 0.0753075, 0.0886717]}
+      ate_m: {measured: 0.00951634, margin: 0.00237908, sigma: 0.00331952, per_seed: [0.00606545, 0.0137602, 0.00970594, 0.0116364, 0.00641363]}
+      end_drift_m: {measured: 0.256126, margin: 0.102123, sigma: 0.076118, per_seed: [0.178495, 0.262299, 0.198719, 0.373058, 0.268058]}
+      rotation_deg: {measured: 0.493277, margin: 0.0493277, sigma: 0.0242548, per_seed: [0.516529, 0.471866, 0.521141, 0.470163, 0.486686]}
     lower:
-      points_fused: {measured: 937009, margin: 18740.2, sigma: 2324.65, per_seed: [934793, 939462, 935501, 939595, 935695]}
+      points_fused: {measured: 929580, margin: 18591.6, sigma: 5755.36, per_seed: [921771, 934097, 926656, 936097, 929277]}
       poses: {measured: 5889.6, margin: 117.792, sigma: 4.09878, per_seed: [5886, 5891, 5891, 5895, 5885]}
     exact:
       scans: [300, 300, 300, 300, 300]
       scans_refused: [0, 0, 0, 0, 0]
-      points: [5900510, 5899999, 5900182, 5899908, 5899843]
+      points: [5901735, 5902503, 5900957, 5901309, 5901922]
       imu_refused: [0, 0, 0, 0, 0]
       saturated_gyro: [0, 0, 0, 0, 0]
       saturated_accel: [0, 0, 0, 0, 0]
   handheld_os1_64:
     seeds: [1, 2, 3, 4, 5]
     upper:
-      ate_m: {measured: 0.00186102, margin: 0.000333371, sigma: 0.00024848, per_seed: [0.00170519, 0.00192295, 0.00154266, 0.00219466, 0.00193964]}
-      end_drift_m: {measured: 0.0533227, margin: 0.0533227, sigma: 0.0535938, per_seed: [0.00832878, 0.140521, 0.01126, 0.0600289, 0.0464747]}
-      rotation_deg: {measured: 0.148128, margin: 0.0920115, sigma: 0.0685813, per_seed: [0.141433, 0.178699, 0.0846449, 0.248615, 0.087248]}
+      ate_m: {measured: 0.00927793, margin: 0.00231948, sigma: 0.00343694, per_seed: [0.0116619, 0.0132803, 0.00973174, 0.00684497, 0.00487078]}
+      end_drift_m: {measured: 0.163652, margin: 0.0420269, sigma: 0.031325, per_seed: [0.182324, 0.17166, 0.13062, 0.13218, 0.201476]}
+      rotation_deg: {measured: 0.707442, margin: 0.319915, sigma: 0.23845, per_seed: [0.853608, 0.518945, 0.75814, 0.413487, 0.993028]}
     lower:
-      points_fused: {measured: 645435, margin: 12908.7, sigma: 375.257, per_seed: [645144, 645037, 645356, 645719, 645918]}
+      points_fused: {measured: 583542, margin: 11670.8, sigma: 1851.57, per_seed: [586708, 582911, 583571, 582282, 582237]}
       poses: {measured: 3900.4, margin: 78.008, sigma: 0.547723, per_seed: [3900, 3900, 3900, 3901, 3901]}
     exact:
       scans: [200, 200, 200, 200, 200]
       scans_refused: [0, 0, 0, 0, 0]
-      points: [6106907, 6106407, 6106575, 6106270, 6106166]
+      points: [6104866, 6104416, 6104441, 6104008, 6104050]
+      imu_refused: [0, 0, 0, 0, 0]
+      saturated_gyro: [0, 0, 0, 0, 0]
+      saturated_accel: [0, 0, 0, 0, 0]
+  legged_stand_then_trot_100hz:
+    seeds: [1, 2, 3]
+    upper:
+      ate_m: {measured: 0.0197253, margin: 0.00493131, sigma: 0.00321479, per_seed: [0.0188526, 0.0170369, 0.0232863]}
+      end_drift_m: {measured: 0.288471, margin: 0.260033, sigma: 0.15013, per_seed: [0.138496, 0.438756, 0.288161]}
+      rotation_deg: {measured: 0.839164, margin: 0.399714, sigma: 0.230775, per_seed: [1.05661, 0.597044, 0.863839]}
+    lower:
+      points_fused: {measured: 533087, margin: 53308.7, sigma: 48800.5, per_seed: [556236, 566005, 477020]}
+      poses: {measured: 2951, margin: 59.02, sigma: 0, per_seed: [2951, 2951, 2951]}
+    exact:
+      scans: [300, 300, 300]
+      scans_refused: [0, 0, 0]
+      points: [8046080, 8046128, 8057373]
+      imu_refused: [0, 0, 0]
+      saturated_gyro: [0, 0, 0]
+      saturated_accel: [0, 0, 0]
+  legged_vlp16_xyz_only:
+    seeds: [1, 2, 3, 4, 5]
+    upper:
+      ate_m: {measured: 0.00757108, margin: 0.00189277, sigma: 0.00165267, per_seed: [0.0073449, 0.010215, 0.00666708, 0.00779423, 0.00583419]}
+      end_drift_m: {measured: 0.238816, margin: 0.0946254, sigma: 0.0705296, per_seed: [0.236889, 0.251551, 0.121841, 0.306269, 0.277531]}
+      rotation_deg: {measured: 0.554062, margin: 0.0715672, sigma: 0.053343, per_seed: [0.49574, 0.497634, 0.592747, 0.577836, 0.606355]}
+    lower:
+      points_fused: {measured: 613077, margin: 12261.5, sigma: 1268.62, per_seed: [614606, 613917, 613281, 611936, 611645]}
+      poses: {measured: 5901, margin: 118.02, sigma: 0, per_seed: [5901, 5901, 5901, 5901, 5901]}
+    exact:
+      scans: [300, 300, 300, 300, 300]
+      scans_refused: [0, 0, 0, 0, 0]
+      points: [8591918, 8591116, 8591521, 8591387, 8590984]
       imu_refused: [0, 0, 0, 0, 0]
       saturated_gyro: [0, 0, 0, 0, 0]
       saturated_accel: [0, 0, 0, 0, 0]
   legged_vlp16_xyzir:
     seeds: [1, 2, 3, 4, 5]
     upper:
-      ate_m: {measured: 0.0144656, margin: 0.00224345, sigma: 0.00167217, per_seed: [0.0166387, 0.0121958, 0.0136639, 0.0145514, 0.0152781]}
-      end_drift_m: {measured: 0.187941, margin: 0.180745, sigma: 0.134719, per_seed: [0.0776949, 0.0195596, 0.234022, 0.342474, 0.265956]}
-      rotation_deg: {measured: 0.119215, margin: 0.0341436, sigma: 0.0254491, per_seed: [0.150025, 0.141593, 0.0996199, 0.112227, 0.0926104]}
+      ate_m: {measured: 0.00791759, margin: 0.0019794, sigma: 0.00302621, per_seed: [0.00505134, 0.00642022, 0.0119822, 0.010259, 0.00587523]}
+      end_drift_m: {measured: 0.190759, margin: 0.0812411, sigma: 0.0605536, per_seed: [0.162423, 0.17925, 0.116444, 0.218743, 0.276932]}
+      rotation_deg: {measured: 0.553115, margin: 0.0553115, sigma: 0.0358086, per_seed: [0.502269, 0.534146, 0.557739, 0.590055, 0.581364]}
     lower:
-      points_fused: {measured: 689152, margin: 13783, sigma: 1225.81, per_seed: [688484, 687320, 690091, 690166, 689698]}
+      points_fused: {measured: 612741, margin: 12254.8, sigma: 2854.77, per_seed: [608860, 613652, 616561, 611380, 613253]}
       poses: {measured: 5901, margin: 118.02, sigma: 0, per_seed: [5901, 5901, 5901, 5901, 5901]}
     exact:
       scans: [300, 300, 300, 300, 300]
       scans_refused: [0, 0, 0, 0, 0]
-      points: [8592275, 8591473, 8591874, 8591722, 8591318]
+      points: [8591918, 8591116, 8591521, 8591387, 8590984]
       imu_refused: [0, 0, 0, 0, 0]
       saturated_gyro: [0, 0, 0, 0, 0]
       saturated_accel: [0, 0, 0, 0, 0]
