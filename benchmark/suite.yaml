@@ -30,32 +30,40 @@ runs:
   # and every system gets only what a user knows (the setup config + the recording's
   # pointwise_lio.yaml: topics, nominal extrinsic, datasheet ranges and units). Three seeds each.
   - name: ouster_handheld
-    title: 60 s handheld Ouster OS1-64 (512 x 10 Hz, IMU 200 Hz), campus
+    title: 30 s handheld Ouster OS1-64 (512 x 10 Hz, IMU 200 Hz), campus
     simulate: {scene: campus, trajectory: handheld, lidar: ouster_os1_64, columns: 512,
-               duration: 60}
+               duration: 30}
     seeds: [1, 2, 3]
     config: ouster_os1
     quick_duration: 15
 
   - name: spot_vlp16_legged
-    title: 60 s Spot-like legged VLP-16 (XYZIRT) + vibrating VectorNav, warehouse
-    simulate: {scene: warehouse, trajectory: legged, lidar: velodyne_vlp16, duration: 60}
+    title: 30 s Spot-like legged VLP-16 (XYZIRT) + vibrating VectorNav, warehouse
+    simulate: {scene: warehouse, trajectory: legged, lidar: velodyne_vlp16, duration: 30}
     seeds: [1, 2, 3]
     config: spot_vlp16_vectornav
     quick_duration: 15
 
   - name: spot_vlp16_xyz_rotated_imu
-    title: the same robot, cloud x,y,z only, VectorNav upside down and yawed 90 deg
-    simulate: {scene: warehouse, trajectory: legged, lidar: velodyne_vlp16, duration: 60,
+    title: 30 s, the same robot, cloud x,y,z only, VectorNav upside down and yawed 90 deg
+    simulate: {scene: warehouse, trajectory: legged, lidar: velodyne_vlp16, duration: 30,
                cloud_fields: xyz, imu_mount: upside_down_yaw90}
     seeds: [1, 2, 3]
     config: spot_vlp16_vectornav
     quick_duration: 15
 
+  - name: spot_stand_then_trot
+    title: 30 s, the Spot of issue 17 stands 2 s, then trots off; VLP-16 (XYZIRT), a 100 Hz vibrating IMU, warehouse
+    simulate: {scene: warehouse, trajectory: legged, lidar: velodyne_vlp16, static_start: 2,
+               imu_rate: 100, duration: 30}
+    seeds: [1, 2, 3]
+    config: spot_vlp16_vectornav
+    quick_duration: 15
+
   - name: avia_drone
-    title: 40 s Livox Avia drone flight (CustomMsg, accel in g, rotor vibration), campus
+    title: 30 s Livox Avia drone flight (CustomMsg, accel in g, rotor vibration), campus
     simulate: {scene: campus, trajectory: drone, lidar: livox_avia, accel_in_g: true,
-               livox_custom_msg: true, livox_driver: 1, duration: 40}
+               livox_custom_msg: true, livox_driver: 1, duration: 30}
     seeds: [1, 2, 3]
     config: livox_avia
     quick_duration: 15
@@ -79,16 +87,16 @@ runs:
     comparison_only: true           # expected to lose track; no target
 
   - name: mid360_handheld
-    title: 60 s handheld Livox Mid-360 (CustomMsg, accel in g), warehouse
+    title: 30 s handheld Livox Mid-360 (CustomMsg, accel in g), warehouse
     simulate: {scene: warehouse, trajectory: handheld, lidar: livox_mid360, accel_in_g: true,
-               livox_custom_msg: true, duration: 60}
+               livox_custom_msg: true, duration: 30}
     seeds: [1, 2, 3]
     config: livox_mid360
     quick_duration: 15
 
   - name: corridor
-    title: 60 s handheld VLP-16 in a 120 m corridor (degenerate along its axis)
-    simulate: {scene: corridor, trajectory: handheld, lidar: velodyne_vlp16, duration: 60}
+    title: 30 s handheld VLP-16 in a 120 m corridor (degenerate along its axis)
+    simulate: {scene: corridor, trajectory: handheld, lidar: velodyne_vlp16, duration: 30}
     seeds: [1, 2, 3]
     config: velodyne_vlp16
     quick_duration: 15

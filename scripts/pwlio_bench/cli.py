@@ -22,6 +22,8 @@ def parse_args(argv, root):
     p.add_argument("--suite", default=os.path.join(root, "benchmark", "suite.yaml"))
     p.add_argument("--only", metavar="NAME[,NAME]", help="run only these runs")
     p.add_argument("--quick", action="store_true", help="short durations (quick_duration)")
+    p.add_argument("--seeds", metavar="S[,S]", type=lambda t: [int(x) for x in t.split(",")],
+                   help="run only these of each run's `seeds:` (names stay <name>_s<seed>)")
     p.add_argument("--long", action="store_true", help="also the long recording (memory)")
     p.add_argument("--long-duration", type=float, metavar="S",
                    help="duration of the long recording (default: the suite's, 1800 s)")
@@ -116,7 +118,8 @@ def main(argv, root):
             suite, args.only, args.quick)
         runs = [] if args.loop_section_only else select_runs(
             suite, args.only, args.quick, args.long, args.long_duration,
-            extra_names={r["name"] for r in suite.get("loop_closure", [])})
+            extra_names={r["name"] for r in suite.get("loop_closure", [])},
+            only_seeds=args.seeds)
         if args.loop_section_only and not loop_runs:
             raise SuiteError("no loop_closure runs selected")
     except SuiteError as e:

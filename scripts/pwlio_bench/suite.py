@@ -26,10 +26,11 @@ def load_suite(path):
     return suite
 
 
-def expand_seeds(runs):
+def expand_seeds(runs, only_seeds=None):
     """One run per seed of a run's `seeds: [1, 2, 3]` (the simulate seed; the recording cache key
     includes it). A run of several seeds is named <name>_s<seed>; `case` is the suite name and
-    `seed` the seed of every run (the simulate options' seed without a `seeds:` list)."""
+    `seed` the seed of every run (the simulate options' seed without a `seeds:` list).
+    `only_seeds` (--seeds): keep only these of each list's seeds (names unchanged)."""
     out = []
     for r in runs:
         seeds = r.get("seeds")
@@ -40,6 +41,8 @@ def expand_seeds(runs):
             raise SuiteError("run '{}': seeds must be a non-empty list of integers, got {!r}"
                              .format(r["name"], seeds))
         for s in seeds:
+            if only_seeds and s not in only_seeds:
+                continue
             name = r["name"] if len(seeds) == 1 else "{}_s{}".format(r["name"], s)
             out.append(dict(r, name=name, case=r["name"], seed=s,
                             simulate=dict(r["simulate"], seed=s)))
@@ -47,7 +50,7 @@ def expand_seeds(runs):
 
 
 def select_runs(suite, only=None, quick=False, long_run=False, long_duration=None,
-                extra_names=()):
+                extra_names=(), only_seeds=None):
     """The runs to execute (one per seed), with --quick durations applied and the long run
     appended. `extra_names`: names --only may also give that other selections take."""
     runs = [dict(r) for r in suite["runs"]]
@@ -64,7 +67,7 @@ def select_runs(suite, only=None, quick=False, long_run=False, long_duration=Non
     if quick:
         for r in runs:
             r["simulate"] = dict(r["simulate"], duration=r.get("quick_duration", 10))
-    runs = expand_seeds(runs)
+    runs = expand_seeds(runs, only_seeds)
     if long_run and suite.get("long"):
         r = dict(suite["long"], long=True, case=suite["long"]["name"])
         if long_duration:  # 600.0 and 600 name the same recording

@@ -176,6 +176,11 @@ class SeedsTest(unittest.TestCase):
         self.assertEqual([r["name"] for r in suite.select_runs(self.SUITE, only="b")],
                          ["b_s1", "b_s2", "b_s3"])
 
+    def test_only_some_seeds_keep_their_names(self):
+        runs = suite.select_runs(self.SUITE, only_seeds=[1, 3])
+        self.assertEqual([r["name"] for r in runs], ["a", "b_s1", "b_s3"])
+        self.assertEqual(runs[2]["simulate"]["seed"], 3)
+
     def test_bad_seeds(self):
         bad = {"runs": [{"name": "b", "config": "c", "seeds": [], "simulate": {}}]}
         with self.assertRaisesRegex(suite.SuiteError, "run 'b': seeds"):
