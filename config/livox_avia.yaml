@@ -18,6 +18,10 @@ lidar:
   point_noise: 0.15
 filter:
   knn: 4
+map:
+  # A 0.3 m map voxel (0.5 by default): on the realistic dev set (30 s, seeds 1-3, run_bag)
+  # drone ATE 0.068 -> 0.051 m, aggressive 0.065 -> 0.053 m, at 0.09 / 0.07 CPU-s per data s.
+  voxel_size: 0.3
 cloud:
   lidar_kind: solid_state      # non-repetitive pattern; CustomMsg carries offset_time per point
   scan_period: 0.1

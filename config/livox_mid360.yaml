@@ -19,6 +19,10 @@ lidar:
   point_stride: 3
   max_points_per_scan: 3800
   point_noise: 0.1
+map:
+  # A 0.35 m map voxel (0.5 by default): on the realistic dev set (handheld warehouse 30 s, seeds
+  # 1-3, run_bag) ATE 0.0102 -> 0.0078 m at 0.076 CPU-s per data s.
+  voxel_size: 0.35
 cloud:
   lidar_kind: solid_state
   scan_period: 0.1

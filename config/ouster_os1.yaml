@@ -19,6 +19,10 @@ lidar:
   downsample_voxel: 0.5
   # Speed default (docs/SPEED.md): 3500 points per scan (5000 by default): >= 11x replay.
   max_points_per_scan: 3500
+map:
+  # A 0.3 m map voxel (0.5 by default): on the realistic dev set (handheld campus 30 s, seeds 1-3,
+  # run_bag) ATE 0.0146 -> 0.0107 m at 0.094 CPU-s per data s.
+  voxel_size: 0.3
 cloud:
   time_field: t
   time_unit: ns

@@ -9,11 +9,11 @@ simulated:
   aggressive_avia_custom_msg:
     seeds: [1, 2, 3, 4, 5]
     upper:
-      ate_m: {measured: 0.0624654, margin: 0.00899061, sigma: 0.0067012, per_seed: [0.0643154, 0.0575943, 0.0732477, 0.0603309, 0.0568385]}
-      end_drift_m: {measured: 0.423832, margin: 0.167591, sigma: 0.124915, per_seed: [0.402929, 0.557299, 0.393291, 0.524009, 0.241633]}
-      rotation_deg: {measured: 3.00124, margin: 0.300124, sigma: 0.104684, per_seed: [2.9874, 2.83637, 2.9993, 3.08322, 3.09991]}
+      ate_m: {measured: 0.0559087, margin: 0.0104581, sigma: 0.00779504, per_seed: [0.0447525, 0.0524368, 0.062007, 0.0561138, 0.0642336]}
+      end_drift_m: {measured: 0.363382, margin: 0.173282, sigma: 0.129157, per_seed: [0.333759, 0.534418, 0.306664, 0.443084, 0.198986]}
+      rotation_deg: {measured: 2.94228, margin: 0.294228, sigma: 0.102154, per_seed: [2.93802, 2.7847, 2.96695, 2.95221, 3.0695]}
     lower:
-      points_fused: {measured: 781227, margin: 35480.2, sigma: 26445.4, per_seed: [823860, 781221, 782764, 758059, 760233]}
+      points_fused: {measured: 725969, margin: 54180.6, sigma: 40383.8, per_seed: [793171, 725504, 721001, 701196, 688973]}
       poses: {measured: 5901, margin: 118.02, sigma: 0, per_seed: [5901, 5901, 5901, 5901, 5901]}
     exact:
       scans: [300, 300, 300, 300, 300]
@@ -41,11 +41,11 @@ simulated:
   drone_avia_pointcloud2:
     seeds: [1, 2, 3, 4, 5]
     upper:
-      ate_m: {measured: 0.0768985, margin: 0.0192246, sigma: 0.0164868, per_seed: [0.0617826, 0.0890795, 0.0563418, 0.0862066, 0.091082]}
-      end_drift_m: {measured: 0.985513, margin: 0.313116, sigma: 0.233383, per_seed: [0.80833, 0.816594, 1.03988, 1.36848, 0.89428]}
-      rotation_deg: {measured: 0.493049, margin: 0.0493049, sigma: 0.0280197, per_seed: [0.507074, 0.459921, 0.469304, 0.527972, 0.500973]}
+      ate_m: {measured: 0.0530457, margin: 0.0132614, sigma: 0.0194373, per_seed: [0.0330329, 0.0800282, 0.0385852, 0.0653203, 0.0482617]}
+      end_drift_m: {measured: 1.1146, margin: 0.48118, sigma: 0.35865, per_seed: [0.623409, 0.893617, 1.32252, 1.53113, 1.20232]}
+      rotation_deg: {measured: 0.512299, margin: 0.0512299, sigma: 0.0367917, per_seed: [0.507343, 0.454875, 0.512235, 0.535075, 0.551968]}
     lower:
-      points_fused: {measured: 971421, margin: 32767.4, sigma: 24423.4, per_seed: [1008821, 947516, 954077, 980679, 966011]}
+      points_fused: {measured: 881432, margin: 47837.7, sigma: 35656.1, per_seed: [933665, 836614, 864128, 886677, 886075]}
       poses: {measured: 5901, margin: 118.02, sigma: 0, per_seed: [5901, 5901, 5901, 5901, 5901]}
     exact:
       scans: [300, 300, 300, 300, 300]
@@ -57,11 +57,11 @@ simulated:
   handheld_mid360_custom_msg:
     seeds: [1, 2, 3, 4, 5]
     upper:
-      ate_m: {measured: 0.00951634, margin: 0.00237908, sigma: 0.00331952, per_seed: [0.00606545, 0.0137602, 0.00970594, 0.0116364, 0.00641363]}
-      end_drift_m: {measured: 0.256126, margin: 0.102123, sigma: 0.076118, per_seed: [0.178495, 0.262299, 0.198719, 0.373058, 0.268058]}
-      rotation_deg: {measured: 0.493277, margin: 0.0493277, sigma: 0.0242548, per_seed: [0.516529, 0.471866, 0.521141, 0.470163, 0.486686]}
+      ate_m: {measured: 0.0082028, margin: 0.0020507, sigma: 0.00406953, per_seed: [0.00503576, 0.0106677, 0.0068602, 0.0140338, 0.00441659]}
+      end_drift_m: {measured: 0.279626, margin: 0.129719, sigma: 0.0966867, per_seed: [0.205258, 0.279033, 0.181541, 0.426436, 0.305863]}
+      rotation_deg: {measured: 0.510119, margin: 0.0510119, sigma: 0.0102975, per_seed: [0.502448, 0.505945, 0.500621, 0.516924, 0.524657]}
     lower:
-      points_fused: {measured: 929580, margin: 18591.6, sigma: 5755.36, per_seed: [921771, 934097, 926656, 936097, 929277]}
+      points_fused: {measured: 978923, margin: 19578.5, sigma: 3711.28, per_seed: [975018, 984990, 978529, 978850, 977227]}
       poses: {measured: 5889.6, margin: 117.792, sigma: 4.09878, per_seed: [5886, 5891, 5891, 5895, 5885]}
     exact:
       scans: [300, 300, 300, 300, 300]
@@ -73,11 +73,11 @@ simulated:
   handheld_os1_64:
     seeds: [1, 2, 3, 4, 5]
     upper:
-      ate_m: {measured: 0.00927793, margin: 0.00231948, sigma: 0.00343694, per_seed: [0.0116619, 0.0132803, 0.00973174, 0.00684497, 0.00487078]}
-      end_drift_m: {measured: 0.163652, margin: 0.0420269, sigma: 0.031325, per_seed: [0.182324, 0.17166, 0.13062, 0.13218, 0.201476]}
-      rotation_deg: {measured: 0.707442, margin: 0.319915, sigma: 0.23845, per_seed: [0.853608, 0.518945, 0.75814, 0.413487, 0.993028]}
+      ate_m: {measured: 0.00783556, margin: 0.00125026, sigma: 0.000931886, per_seed: [0.00771034, 0.00721254, 0.00892121, 0.00862451, 0.00670918]}
+      end_drift_m: {measured: 0.148927, margin: 0.0461439, sigma: 0.0343936, per_seed: [0.174447, 0.155727, 0.11585, 0.110965, 0.187644]}
+      rotation_deg: {measured: 0.560903, margin: 0.169416, sigma: 0.126275, per_seed: [0.544423, 0.532507, 0.721081, 0.379965, 0.62654]}
     lower:
-      points_fused: {measured: 583542, margin: 11670.8, sigma: 1851.57, per_seed: [586708, 582911, 583571, 582282, 582237]}
+      points_fused: {measured: 580981, margin: 11619.6, sigma: 8593.36, per_seed: [589822, 581374, 588849, 574542, 570318]}
       poses: {measured: 3900.4, margin: 78.008, sigma: 0.547723, per_seed: [3900, 3900, 3900, 3901, 3901]}
     exact:
       scans: [200, 200, 200, 200, 200]

@@ -25,12 +25,13 @@ TEST(RegressionLoop, Os1_64CampusLapEndsWhereItStarted) {
   printScore("loop 120 s", s);
   // Measured on the simulator's realistic defaults (beam and range calibration errors, nominal
   // extrinsic 0.5 deg / 1 cm off, LiDAR 3 ms late, handheld IMU, clutter, movers; the estimator
-  // gets the shipped config and what a user knows), seed 1: ATE 44.2 mm, max 65.4 mm,
-  // end-to-start gap 16.8 mm over 304 m; 2825 fused points per scan. Thresholds within 2x.
+  // gets the shipped config and what a user knows), seed 1: ATE 41.7 mm, max 56.4 mm,
+  // end-to-start gap 19.3 mm over 304 m; 2802 fused points per scan (with the 0.5 m map voxel of
+  // before: 44.2 / 65.4 / 16.8 mm). Thresholds within 2x.
   EXPECT_GE(s.scans, 1198u);
   EXPECT_GT(s.points_fused, 2000u * s.scans);  // a collapse, not tuning
   EXPECT_LT(s.ate_m, 0.08) << "ATE RMSE after SE(3) alignment";
-  EXPECT_LT(s.max_error_m, 0.12);
+  EXPECT_LT(s.max_error_m, 0.11);
   EXPECT_LT(s.final_error_m, 0.033) << "unaligned end-point error";
 }
 
