@@ -9,8 +9,10 @@ mapping:
   fov_degree: 360
   det_range: 100.0
   extrinsic_est_en: false
-  extrinsic_T: [-0.011, -0.02329, 0.04412]
-  extrinsic_R: [1, 0, 0, 0, 1, 0, 0, 0, 1]
+  extrinsic_T: [-0.00865905, -0.030474229, 0.050670329]
+  extrinsic_R: [0.999963049121034, 0.005605529910524684, 0.006517547620597989, -0.005615304598318605,
+    0.9999831352526124, 0.0014824185048883875, -0.006509127962534714, -0.0015189617433453409,
+    0.9999776617546962]
 publish: {path_en: false, scan_publish_en: true, dense_publish_en: true, scan_bodyframe_pub_en: true}
 pcd_save: {pcd_save_en: false, interval: -1}
 feature_extract_enable: false

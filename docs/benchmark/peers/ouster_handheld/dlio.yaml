@@ -16,8 +16,10 @@ dlio:
       t: [0.0, 0.0, 0.0]
       R: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
     baselink2lidar:
-      t: [-0.006253, 0.011775, 0.028535]
-      R: [-1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0]
+      t: [-0.00391205, 0.004590771, 0.035085329]
+      R: [-0.9999630491210338, -0.005605529910524806, -0.006517547620597989, 0.005615304598318728,
+        -0.9999831352526123, -0.0014824185048883866, -0.006509127962534714, -0.0015189617433453409,
+        0.9999776617546962]
   frames: {odom: odom, baselink: base_link, lidar: lidar, imu: imu}
   map:
     waitUntilMove: true
@@ -28,7 +30,7 @@ dlio:
     computeTimeOffset: true
     imu:
       approximateGravity: true
-      calibration: {gyro: true, accel: true, time: 3}
+      calibration: {gyro: true, accel: true, time: 1.0}
       bufferSize: 5000
     preprocessing:
       cropBoxFilter: {size: 1.0}

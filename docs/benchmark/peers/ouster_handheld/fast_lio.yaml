@@ -10,8 +10,10 @@ mapping:
   fov_degree: 180
   det_range: 150.0
   extrinsic_est_en: false
-  extrinsic_T: [-0.006253, 0.011775, 0.028535]
-  extrinsic_R: [-1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0]
+  extrinsic_T: [-0.00391205, 0.004590771, 0.035085329]
+  extrinsic_R: [-0.9999630491210338, -0.005605529910524806, -0.006517547620597989,
+    0.005615304598318728, -0.9999831352526123, -0.0014824185048883866, -0.006509127962534714,
+    -0.0015189617433453409, 0.9999776617546962]
 publish: {path_en: false, scan_publish_en: true, dense_publish_en: true, scan_bodyframe_pub_en: true}
 pcd_save: {pcd_save_en: false, interval: -1}
 feature_extract_enable: false

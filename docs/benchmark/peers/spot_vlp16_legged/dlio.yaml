@@ -16,8 +16,10 @@ dlio:
       t: [0.0, 0.0, 0.0]
       R: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
     baselink2lidar:
-      t: [-0.05, 0.0, 0.12]
-      R: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+      t: [-0.04765905, -0.007184229, 0.126550329]
+      R: [0.999963049121034, 0.005605529910524684, 0.006517547620597989, -0.005615304598318605,
+        0.9999831352526124, 0.0014824185048883875, -0.006509127962534714, -0.0015189617433453409,
+        0.9999776617546962]
   frames: {odom: odom, baselink: base_link, lidar: lidar, imu: imu}
   map:
     waitUntilMove: true
@@ -28,7 +30,7 @@ dlio:
     computeTimeOffset: true
     imu:
       approximateGravity: true
-      calibration: {gyro: true, accel: true, time: 3}
+      calibration: {gyro: true, accel: true, time: 1.0}
       bufferSize: 5000
     preprocessing:
       cropBoxFilter: {size: 1.0}
