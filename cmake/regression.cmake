@@ -29,11 +29,13 @@ if(TARGET pointwise_lio_sim AND PWLIO_BENCHMARKS)
   add_executable(bench_pipeline_sim ${PROJECT_SOURCE_DIR}/test/regression/pipeline_bench.cpp)
   target_link_libraries(bench_pipeline_sim PRIVATE pointwise_lio_sim)
   pwlio_target_warnings(bench_pipeline_sim)
+  target_include_directories(bench_pipeline_sim PRIVATE ${PROJECT_SOURCE_DIR}/test/common)  # rigid_alignment.hpp
   # Memory and map size over a long streamed run (simulateStream -> Pipeline), no ROS.
   add_executable(bench_long_run_sim ${PROJECT_SOURCE_DIR}/test/regression/long_run_bench.cpp)
   target_link_libraries(bench_long_run_sim PRIVATE pointwise_lio_sim ${PWLIO_REGRESSION_YAML})
   target_compile_definitions(bench_long_run_sim PRIVATE PWLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   pwlio_target_warnings(bench_long_run_sim)
+  target_include_directories(bench_long_run_sim PRIVATE ${PROJECT_SOURCE_DIR}/test/common)  # rigid_alignment.hpp
   # Odometry drift on a long simulated loop (bench_loop_drift_sim scene=park ...).
   add_executable(bench_loop_drift_sim ${PROJECT_SOURCE_DIR}/test/regression/loop_drift_bench.cpp)
   target_link_libraries(bench_loop_drift_sim PRIVATE pointwise_lio_sim ${PWLIO_REGRESSION_YAML})
@@ -43,4 +45,5 @@ if(TARGET pointwise_lio_sim AND PWLIO_BENCHMARKS)
     target_compile_definitions(bench_loop_drift_sim PRIVATE PWLIO_HAVE_BACKEND)
   endif()
   pwlio_target_warnings(bench_loop_drift_sim)
+  target_include_directories(bench_loop_drift_sim PRIVATE ${PROJECT_SOURCE_DIR}/test/common)  # rigid_alignment.hpp
 endif()

@@ -12,7 +12,7 @@ set(PWLIO_BAG_CACHE_DIR ${CMAKE_CURRENT_BINARY_DIR}/regression_bags)
 add_library(pwlio_regression_bags STATIC EXCLUDE_FROM_ALL
   ${PWLIO_BAGS_DIR}/bag_cases.cpp ${PWLIO_BAGS_DIR}/recording_cache.cpp
   ${PWLIO_BAGS_DIR}/case_run.cpp ${PWLIO_BAGS_DIR}/baseline.cpp)
-target_include_directories(pwlio_regression_bags PUBLIC ${PWLIO_BAGS_DIR})
+target_include_directories(pwlio_regression_bags PUBLIC ${PWLIO_BAGS_DIR} ${PROJECT_SOURCE_DIR}/test/common)
 target_link_libraries(pwlio_regression_bags PUBLIC pointwise_lio_ros ${PWLIO_YAML_LIB})
 target_compile_definitions(pwlio_regression_bags PRIVATE
   PWLIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -35,7 +35,7 @@ pwlio_add_gtest(test_regression_bag_suite_test SOURCES ${PWLIO_BAGS_DIR}/bag_sui
 # (test/ros/bag_live.test), its recording linked by regression_bag at build time of `tests`.
 add_executable(test_bag_live EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/test/ros/bag_live_check.cpp)
 target_include_directories(test_bag_live SYSTEM PRIVATE ${GTEST_INCLUDE_DIRS})
-target_include_directories(test_bag_live PRIVATE ${PWLIO_BAGS_DIR})
+target_include_directories(test_bag_live PRIVATE ${PWLIO_BAGS_DIR} ${PROJECT_SOURCE_DIR}/test/common)
 target_link_libraries(test_bag_live PRIVATE pointwise_lio_ros ${catkin_LIBRARIES}
   ${GTEST_LIBRARIES} ${PWLIO_YAML_LIB})
 set_target_properties(test_bag_live PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PWLIO_TEST_BIN})

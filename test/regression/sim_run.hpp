@@ -15,6 +15,7 @@
 #include "pointwise_lio/core/pipeline.hpp"
 #include "pointwise_lio/core/so3.hpp"
 #include "pointwise_lio/sim/simulator.hpp"
+#include "rigid_alignment.hpp"
 
 namespace pointwise_lio::regression {
 
@@ -46,31 +47,7 @@ inline sim::GroundTruthPose groundTruthAt(const std::vector<sim::GroundTruthPose
   return out;
 }
 
-/// Rigid alignment (R, t) minimising sum |R est + t - gt|^2; returns the rms residual.
-inline double alignedRms(const std::vector<Eigen::Vector3d>& est,
-                         const std::vector<Eigen::Vector3d>& gt, double* max_error) {
-  const std::size_t n = est.size();
-  Eigen::Vector3d me = Eigen::Vector3d::Zero(), mg = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < n; ++i) {
-    me += est[i] / n;
-    mg += gt[i] / n;
-  }
-  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < n; ++i) S += (gt[i] - mg) * (est[i] - me).transpose();
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(S, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) D(2, 2) = -1;
-  const Eigen::Matrix3d R = svd.matrixU() * D * svd.matrixV().transpose();
-  const Eigen::Vector3d t = mg - R * me;
-  double sum = 0.0, worst = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double e = (R * est[i] + t - gt[i]).norm();
-    sum += e * e;
-    worst = std::max(worst, e);
-  }
-  if (max_error) *max_error = worst;
-  return std::sqrt(sum / std::max<std::size_t>(1, n));
-}
+using eval::alignedRms;  // rigid alignment + rms residual (test/common/rigid_alignment.hpp)
 
 /// Fills the accuracy figures of `score` (odometry count, ATE, max, final error, NEES) from a
 /// trajectory against the ground truth. `errors_out` (optional): (t, unaligned error).

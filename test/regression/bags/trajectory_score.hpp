@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "rigid_alignment.hpp"
+
 namespace pointwise_lio::regression {
 
 struct StampedPose {
@@ -79,27 +81,6 @@ inline bool truthAt(const std::vector<StampedPose>& truth, double t, double max_
   return true;
 }
 
-/// Rigid alignment (R, t) minimising sum |R est_i + t - truth_i|^2 (Umeyama without scale).
-inline void alignRigid(const std::vector<Eigen::Vector3d>& est,
-                       const std::vector<Eigen::Vector3d>& truth, Eigen::Matrix3d& R,
-                       Eigen::Vector3d& t) {
-  const double n = static_cast<double>(est.size());
-  Eigen::Vector3d mean_est = Eigen::Vector3d::Zero(), mean_truth = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < est.size(); ++i) {
-    mean_est += est[i] / n;
-    mean_truth += truth[i] / n;
-  }
-  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < est.size(); ++i) {
-    S += (truth[i] - mean_truth) * (est[i] - mean_est).transpose();
-  }
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(S, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) D(2, 2) = -1;
-  R = svd.matrixU() * D * svd.matrixV().transpose();
-  t = mean_truth - R * mean_est;
-}
-
 inline double yawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
 inline double angleDeg(const Eigen::Matrix3d& R) {
@@ -133,7 +114,7 @@ inline TrajectoryFigures scoreAgainstTruth(const std::vector<StampedPose>& truth
   }
   Eigen::Matrix3d R;
   Eigen::Vector3d t;
-  alignRigid(p_est, p_gt, R, t);
+  eval::alignRigid(p_est, p_gt, R, t);
   double sum_p = 0.0, sum_r = 0.0;
   for (std::size_t i = 0; i < est.size(); ++i) {
     const double e = (R * p_est[i] + t - p_gt[i]).norm();

@@ -3,11 +3,11 @@
 // extrinsic. (The same on the simulator's handheld Ouster run: test/estimator/.)
 #include <gtest/gtest.h>
 
-#include <Eigen/SVD>
 #include <cstdio>
 
 #include "pointwise_lio/core/pipeline.hpp"
 #include "pointwise_lio/core/so3.hpp"
+#include "rigid_alignment.hpp"
 #include "synthetic_world.hpp"
 
 namespace pointwise_lio::core {
@@ -44,27 +44,6 @@ PipelineConfig pipelineConfig(const Eigen::Matrix3d& R, const Eigen::Vector3d& p
   return c;
 }
 
-// Rms of |R est + t - gt| for the best rigid (R, t) (Horn / Umeyama without scale). The
-// estimate lives in the frame of the first map, which an extrinsic error at the start rotates.
-double alignedRms(const std::vector<Eigen::Vector3d>& est, const std::vector<Eigen::Vector3d>& gt) {
-  const double n = static_cast<double>(est.size());
-  Eigen::Vector3d me = Eigen::Vector3d::Zero(), mg = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < est.size(); ++i) {
-    me += est[i] / n;
-    mg += gt[i] / n;
-  }
-  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < est.size(); ++i) S += (gt[i] - mg) * (est[i] - me).transpose();
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(S, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) D(2, 2) = -1;
-  const Eigen::Matrix3d R = svd.matrixU() * D * svd.matrixV().transpose();
-  double sum = 0.0;
-  for (std::size_t i = 0; i < est.size(); ++i)
-    sum += (R * (est[i] - me) + mg - gt[i]).squaredNorm();
-  return std::sqrt(sum / n);
-}
-
 ExtrinsicRun run(const test::SyntheticConfig& sc, const PipelineConfig& pc) {
   const std::vector<ImuSample> imu = test::makeImu(sc);
   const std::vector<Scan> scans = test::makeScans(sc, kTrueTranslation);
@@ -86,7 +65,7 @@ ExtrinsicRun run(const test::SyntheticConfig& sc, const PipelineConfig& pc) {
     score(pipeline.process());
   }
   score(pipeline.flush());
-  r.ate = alignedRms(est, gt);
+  r.ate = eval::alignedRms(est, gt);
   const Eigen::Isometry3d T = pipeline.T_imu_lidar();
   r.rotation_error = so3::Log(T.linear()).norm();
   r.translation_error = (T.translation() - kTrueTranslation).norm();

@@ -11,6 +11,18 @@ namespace {
 
 using test::FaultRun;
 
+// IMU only, as a node without a LiDAR feeds it: each sample `shift_s` earlier, process() after
+// each (no flush).
+FaultRun feedImuOnly(Pipeline& pipeline, const std::vector<ImuSample>& imu, double shift_s) {
+  FaultRun run;
+  for (ImuSample s : imu) {
+    s.t -= shift_s;
+    pipeline.addImu(s);
+    run.append(pipeline.process());
+  }
+  return run;
+}
+
 // A 0.5 s IMU gap (below health/max_imu_gap = 1 s): propagated through on the LiDAR alone.
 TEST(PipelineTimeFaults, ShortImuGapIsPropagatedThrough) {
   const test::SyntheticConfig sc = test::noisyWorld(6.0);
@@ -129,17 +141,8 @@ TEST(PipelineTimeFaults, ClockJumpBackWithoutLidarResumesOdometry) {
   sc.static_s = 4.0;
   const std::vector<ImuSample> imu = test::makeImu(sc);
   Pipeline pipeline(test::faultTestConfig());
-  auto feedImu = [&](double shift_s) {
-    FaultRun run;
-    for (ImuSample s : imu) {
-      s.t -= shift_s;
-      pipeline.addImu(s);
-      run.append(pipeline.process());
-    }
-    return run;
-  };
-  const FaultRun first = feedImu(0.0);
-  const FaultRun second = feedImu(10.0);
+  const FaultRun first = feedImuOnly(pipeline, imu, 0.0);
+  const FaultRun second = feedImuOnly(pipeline, imu, 10.0);
   test::printEvents(second, sc.t0);
   EXPECT_GT(first.odometry.size(), 100u);
   EXPECT_EQ(second.count(HealthFault::kClockJumpBack, HealthAction::kReset), 1u);
@@ -154,19 +157,11 @@ TEST(PipelineTimeFaults, ResetBeforeAnOlderImuStreamResumesOdometry) {
   sc.static_s = 4.0;
   const std::vector<ImuSample> imu = test::makeImu(sc);
   Pipeline pipeline(test::faultTestConfig());
-  std::size_t before = 0, after = 0;
-  for (const ImuSample& s : imu) {
-    pipeline.addImu(s);
-    before += pipeline.process().odometry.size();
-  }
+  const FaultRun before = feedImuOnly(pipeline, imu, 0.0);
   pipeline.reset();
-  for (ImuSample s : imu) {
-    s.t -= 10.0;
-    pipeline.addImu(s);
-    after += pipeline.process().odometry.size();
-  }
-  EXPECT_GT(before, 100u);
-  EXPECT_GT(after, 100u) << "no odometry after the reset";
+  const FaultRun after = feedImuOnly(pipeline, imu, 10.0);
+  EXPECT_GT(before.odometry.size(), 100u);
+  EXPECT_GT(after.odometry.size(), 100u) << "no odometry after the reset";
 }
 
 // As test/ros/bad_input_check.cpp feeds the node: noise on the x gyro and the z accelerometer
